@@ -1,0 +1,151 @@
+#pragma once
+// Explicit plane-strain dynamics of a quadrilateral mesh: the FEM module's solver.
+//
+// Time integration is central difference written as kick-drift-kick (velocity Verlet, which for a
+// constant step is algebraically the same scheme):
+//   predict:   v(n+1/2) = v(n) + dt/2 a(n);          x(n+1) = x(n) + dt v(n+1/2)
+//   forces:    element stresses from the velocity gradient at the mid-step geometry
+//              x(n+1/2) = x(n+1) - dt/2 v(n+1/2); internal forces at x(n+1); loads at t(n+1)
+//   integrate: v(n+1) = v(n+1/2) + dt/2 a(n+1)
+// A coupling module adds its forces to NodeStore::fx_ext / fy_ext between forces and integrate.
+// The model owns no global step: every stage takes the dt it is to use, and critical_dt_s()
+// reports the module's own stability limit.
+//
+// Element: one-point (uniform strain) quadrilateral with Flanagan-Belytschko hourglass control;
+// objective stress update with the Jaumann rate integrated by the Hughes-Winget rotation. See
+// README.md for why these were chosen.
+#include <cstdint>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "modules/fem/history.hpp"
+#include "modules/fem/material.hpp"
+#include "modules/fem/mesh.hpp"
+#include "modules/fem/quad.hpp"
+#include "modules/fem/store.hpp"
+
+namespace rb::fem {
+
+struct Controls {
+  /// kappa of the hourglass stiffness k = kappa * 2 mu * A * sum_I (b_xI^2 + b_yI^2) (see
+  /// model.cpp). 0 switches hourglass control off.
+  double hourglass_coefficient = 0.05;
+  /// Bulk viscosity in compression, q = rho l (c0 l ev^2 - c1 c ev) for ev = tr D < 0, l = sqrt(A)
+  /// (von Neumann & Richtmyer 1950 quadratic term, Landshoff 1955 linear term).
+  double bulk_viscosity_linear = 0.06;
+  double bulk_viscosity_quadratic = 1.5;
+  /// Mass-proportional damping f = -alpha m v (1/s), for dynamic relaxation only; 0 by default.
+  double mass_damping_per_s = 0.0;
+  /// Factor on the element bound dt = L / c: covers the hourglass stiffness, the bulk viscosity
+  /// bound being an estimate and the change of geometry during a step.
+  double safety_factor = 0.9;
+  QualityLimits limits;
+};
+
+/// Direction of a prescribed velocity.
+enum class Direction : std::uint8_t {
+  kX,       // vx = v(t)
+  kY,       // vy = v(t)
+  kRadial,  // v = v(t) e_r, e_r the unit vector from the centre to the node's reference position
+};
+
+/// Energies of the whole mesh (J/m). The balance: external_work = kinetic + elastic + plastic +
+/// hourglass + viscous + damping, where external_work includes the work of the constraint
+/// reactions and damping = -(work of the damping forces) >= 0.
+struct Energies {
+  double kinetic = 0.0;
+  double elastic = 0.0;      // strain energy held by the current stresses
+  double stress_work = 0.0;  // int sigma : D dV dt accumulated (elastic + plastic for a cycle)
+  double plastic = 0.0;
+  double hourglass = 0.0;
+  double viscous = 0.0;
+  double damping = 0.0;
+  double external_work = 0.0;
+  double internal_work = 0.0;  // work of the nodal internal forces, int f_int . v dt
+  /// external_work - (kinetic + elastic + plastic + hourglass + viscous + damping).
+  double balance_error() const {
+    return external_work - (kinetic + elastic + plastic + hourglass + viscous + damping);
+  }
+};
+
+class Model {
+ public:
+  Model(const Mesh& mesh, std::vector<Material> materials, Controls controls = {});
+
+  // --- Setup (before initialize) -------------------------------------------------------------
+  /// Follower pressure (Pa, positive pushes into the body) on segments, on the current geometry.
+  void add_pressure(std::vector<Segment> segments, TimeHistory pressure_pa);
+  /// Prescribed velocity (m/s) of a node set. A later constraint on the same node and component
+  /// replaces an earlier one.
+  void prescribe_velocity(const std::vector<std::uint32_t>& nodes, Direction direction,
+                          TimeHistory velocity_m_per_s, double center_x_m = 0.0,
+                          double center_y_m = 0.0);
+  /// Masses, node-element incidence and the forces at t0_s (from the current stresses and the
+  /// loads at t0_s). Call once, after the setup and after setting any initial velocities.
+  void initialize(double t0_s);
+
+  // --- Step stages ---------------------------------------------------------------------------
+  /// Largest stable step (s), with the safety factor, for the state after the last force pass.
+  double critical_dt_s() const { return critical_dt_s_; }
+  /// First half kick with the forces of time t_s and the constraints at t_s + dt_s / 2, then drift.
+  void predict(double t_s, double dt_s);
+  /// Element pass (stresses, per-element forces), module loads at t_s + dt_s: the forces stage.
+  void compute_forces(double t_s, double dt_s);
+  /// Sums per-element forces per node in fixed order: the gather stage.
+  void gather_forces();
+  /// Second half kick with the forces of t_s + dt_s and the constraints at t_s + dt_s.
+  void integrate(double t_s, double dt_s);
+  /// One whole step from t_s to t_s + dt_s.
+  void step(double t_s, double dt_s) {
+    predict(t_s, dt_s);
+    compute_forces(t_s, dt_s);
+    gather_forces();
+    integrate(t_s, dt_s);
+  }
+  /// Throws NumericalStop naming the first node with a non-finite position or velocity, else the
+  /// first element beyond the mesh-health limits (its nodes, centroid, angles, aspect ratio).
+  void check_health(double t_s) const;
+
+  // --- Diagnostics ---------------------------------------------------------------------------
+  Energies energies() const;
+  /// Work done on the mesh through a node set since the start (J/m): the sum of the nodes'
+  /// accumulated int (F_ext + F_reaction) . v dt, Lanari & Fakhimi 2015 Eq. 12.
+  double work_j(const std::vector<std::uint32_t>& nodes) const;
+  /// Current area of element e (m^2) and its centroid.
+  double element_area_m2(std::size_t e) const;
+  void element_centroid(std::size_t e, double& x_m, double& y_m) const;
+  Stress element_stress(std::size_t e) const {
+    return {elements.sxx[e], elements.syy[e], elements.sxy[e], elements.szz[e]};
+  }
+
+  const std::vector<Material>& materials() const { return materials_; }
+  const Controls& controls() const { return controls_; }
+  const Mesh& mesh() const { return mesh_; }
+
+  NodeStore nodes;
+  ElementStore elements;
+
+ private:
+  struct Pressure {
+    std::vector<Segment> segments;
+    TimeHistory pressure_pa;
+  };
+  void element_pass(double dt_s);
+  void apply_loads(double t_s);
+  void kick(double t_bc_s, double half_dt_s, double drift_dt_s);
+
+  Mesh mesh_;
+  std::vector<Material> materials_;
+  Controls controls_;
+  std::vector<Pressure> pressures_;
+  std::vector<TimeHistory> channels_;     // prescribed-velocity histories
+  std::vector<double> channel_value_;     // their values at the current kick
+  std::vector<std::int32_t> bc_x_, bc_y_;  // channel per node and component, -1 = free
+  std::vector<double> bc_coef_x_, bc_coef_y_;
+  std::vector<std::uint32_t> incid_offset_, incid_item_;  // node -> 2 * (4 e + corner), sorted
+  double critical_dt_s_ = 0.0;
+  bool initialized_ = false;
+};
+
+}  // namespace rb::fem
