@@ -25,6 +25,7 @@ endif()
 add_library(rockblast_fem STATIC
   mesh.cpp
   model.cpp
+  verification.cpp
 )
 target_include_directories(rockblast_fem PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(rockblast_fem PUBLIC TBB::tbb)

@@ -24,11 +24,19 @@ struct Material {
   double youngs_modulus_pa = 0.0;
   double poisson_ratio = 0.0;
   double yield_stress_pa = 0.0;  // kJ2Plastic only (uniaxial yield stress sigma_y)
+  /// kappa of the hourglass stiffness (model.cpp): 1 gives a rectangular element the exact
+  /// plane-strain bending stiffness along its axes, 0 switches hourglass control off. Default 1
+  /// for elastic materials; 0.1 for plastic ones, because the stiffness is elastic and a
+  /// plastically flowing element would otherwise keep stiffening (a thick cylinder at 3 %
+  /// expansion on an 8 x 16 mesh read 2.4 % above its limit pressure with kappa = 1, 0.6 % with
+  /// 0.1).
+  double hourglass_coefficient = 1.0;
   // Derived moduli (filled by make_material).
   double shear_modulus_pa = 0.0;   // mu = E / (2 (1 + nu))
   double lame_lambda_pa = 0.0;     // lambda = E nu / ((1 + nu)(1 - 2 nu))
   double bulk_modulus_pa = 0.0;    // K = lambda + 2 mu / 3
   double p_wave_modulus_pa = 0.0;  // M = lambda + 2 mu: dilatational speed c = sqrt(M / rho)
+  double hourglass_modulus_pa = 0.0;  // (4/3) E / (1 - nu^2): plane-strain bending, see model.cpp
 
   double dilatational_speed_m_per_s() const { return std::sqrt(p_wave_modulus_pa / density_kg_per_m3); }
 };
@@ -52,11 +60,13 @@ inline Material make_material(MaterialKind kind, double density_kg_per_m3, doubl
   m.youngs_modulus_pa = youngs_modulus_pa;
   m.poisson_ratio = poisson_ratio;
   m.yield_stress_pa = yield_stress_pa;
+  m.hourglass_coefficient = kind == MaterialKind::kJ2Plastic ? 0.1 : 1.0;
   m.shear_modulus_pa = youngs_modulus_pa / (2.0 * (1.0 + poisson_ratio));
   m.lame_lambda_pa =
       youngs_modulus_pa * poisson_ratio / ((1.0 + poisson_ratio) * (1.0 - 2.0 * poisson_ratio));
   m.bulk_modulus_pa = m.lame_lambda_pa + 2.0 * m.shear_modulus_pa / 3.0;
   m.p_wave_modulus_pa = m.lame_lambda_pa + 2.0 * m.shear_modulus_pa;
+  m.hourglass_modulus_pa = 4.0 / 3.0 * youngs_modulus_pa / (1.0 - poisson_ratio * poisson_ratio);
   return m;
 }
 

@@ -43,9 +43,9 @@ Model::Model(const Mesh& mesh, std::vector<Material> materials, Controls control
   if (!(controls_.safety_factor > 0.0 && controls_.safety_factor <= 1.0))
     throw std::invalid_argument("fem: safety_factor must be in (0, 1], got " +
                                 std::to_string(controls_.safety_factor));
-  if (!(controls_.hourglass_coefficient >= 0.0 && controls_.bulk_viscosity_linear >= 0.0 &&
+  if (!(controls_.bulk_viscosity_linear >= 0.0 &&
         controls_.bulk_viscosity_quadratic >= 0.0 && controls_.mass_damping_per_s >= 0.0))
-    throw std::invalid_argument("fem: hourglass, bulk viscosity and damping must be >= 0");
+    throw std::invalid_argument("fem: bulk viscosity and damping coefficients must be >= 0");
   const auto& lim = controls_.limits;
   if (!(lim.min_angle_deg >= 0.0 && lim.min_angle_deg < 90.0 && lim.max_angle_deg > 90.0 &&
         lim.max_angle_deg <= 180.0 && lim.max_aspect >= 1.0))
@@ -66,6 +66,7 @@ Model::Model(const Mesh& mesh, std::vector<Material> materials, Controls control
   for (auto* v : {&elements.sxx, &elements.syy, &elements.sxy, &elements.szz, &elements.eps_p,
                   &elements.hg_qx, &elements.hg_qy, &elements.mass, &elements.e_stress_work,
                   &elements.e_plastic, &elements.e_hourglass, &elements.e_viscous,
+                  &elements.q_bulk, &elements.ev_rate,
                   &elements.dt_stable})
     v->assign(ne, 0.0);
   elements.force.assign(8 * ne, 0.0);
@@ -81,6 +82,28 @@ void Model::add_pressure(std::vector<Segment> segments, TimeHistory pressure_pa)
     if (s[0] >= nodes.size() || s[1] >= nodes.size())
       throw std::invalid_argument("fem pressure: segment refers to a node outside the mesh");
   pressures_.push_back({std::move(segments), std::move(pressure_pa)});
+}
+
+void Model::add_support(std::vector<Segment> segments, double k, double c) {
+  for (const auto& s : segments)
+    if (s[0] >= nodes.size() || s[1] >= nodes.size())
+      throw std::invalid_argument("fem support: segment refers to a node outside the mesh");
+  if (!(k >= 0.0 && c >= 0.0))
+    throw std::invalid_argument("fem support: stiffness and impedance must be >= 0");
+  if (dash_xx_.empty()) {
+    dash_xx_.assign(nodes.size(), 0.0);
+    dash_xy_.assign(nodes.size(), 0.0);
+    dash_yy_.assign(nodes.size(), 0.0);
+    spring_.assign(nodes.size(), 0.0);
+    has_dash_.assign(nodes.size(), 0);
+  }
+  for (const auto& s : segments)
+    for (std::uint32_t n : s)
+      if (!has_dash_[n]) {
+        has_dash_[n] = 1;
+        support_nodes_.push_back(n);
+      }
+  supports_.push_back({std::move(segments), k, c});
 }
 
 void Model::prescribe_velocity(const std::vector<std::uint32_t>& set, Direction direction,
@@ -171,9 +194,9 @@ void Model::initialize(double t0_s) {
 //   Material law on d_eps = D dt turned forward by half the step's rotation, so the increment
 //   and the rotated old stress share the end-of-step frame (second order in a spinning body).
 // Hourglass control (FB81, stiffness form): generalized hourglass rates qdot_i = sum_I gamma_I
-//   v_iI; Q_i += k dt qdot_i (Q rotated with the element first); forces f_iI = Q_i gamma_I. The
-//   stiffness k = kappa 2 mu A b.b scales with the shear modulus, not lambda + 2 mu, so that the
-//   hourglass modes do not bring back volumetric stiffness for nearly incompressible flow.
+//   v_iI; Q += dt K qdot (Q rotated with the element first); forces f_iI = Q_i gamma_I. K is the
+//   bending stiffness of the element along its two axes (below), built on E / (1 - nu^2), which
+//   stays finite as nu -> 1/2, so the hourglass modes do not bring back volumetric locking.
 // Bulk viscosity in compression adds the pressure q to the stress used for the forces.
 // Forces: f_I = A (sigma - q I) b_I + Q gamma_I, with A, b, gamma at the end-of-step geometry.
 void Model::element_pass(double dt) {
@@ -184,8 +207,8 @@ void Model::element_pass(double dt) {
   const double* VY = nodes.vy.data();
   const std::uint32_t* conn = elements.conn.data();
   const Material* mats = materials_.data();
-  const double kappa = controls_.hourglass_coefficient;
-  const double c1 = controls_.bulk_viscosity_linear, c0 = controls_.bulk_viscosity_quadratic;
+    const double c1 = controls_.bulk_viscosity_linear, c0 = controls_.bulk_viscosity_quadratic;
+  const double prev_dt = last_dt_s_;
   const double cos_min = std::cos(controls_.limits.min_angle_deg * M_PI / 180.0);
   const double cos_max = std::cos(controls_.limits.max_angle_deg * M_PI / 180.0);
   const double aspect2 = controls_.limits.max_aspect * controls_.limits.max_aspect;
@@ -255,17 +278,48 @@ void Model::element_pass(double dt) {
 
               double gam[4];
               hourglass_shape(xm, ym, gm, gam);
-              double gdx = 0.0, gdy = 0.0, bb = 0.0;
+              // Element axes: e1 along the xi mid-line (corner 0,3 side to corner 1,2 side).
+              double e1x = xm[1] + xm[2] - xm[0] - xm[3], e1y = ym[1] + ym[2] - ym[0] - ym[3];
+              const double e1n = 1.0 / std::sqrt(e1x * e1x + e1y * e1y);
+              e1x *= e1n;
+              e1y *= e1n;
+              double gdx = 0.0, gdy = 0.0, b11 = 0.0, b22 = 0.0;
               for (int k = 0; k < 4; ++k) {
                 gdx += gam[k] * vx[k];
                 gdy += gam[k] * vy[k];
-                bb += gm.bx[k] * gm.bx[k] + gm.by[k] * gm.by[k];
+                const double b1 = gm.bx[k] * e1x + gm.by[k] * e1y;
+                const double b2 = -gm.bx[k] * e1y + gm.by[k] * e1x;
+                b11 += b1 * b1;
+                b22 += b2 * b2;
               }
               // Same half-step rotation of the hourglass rate into the end-of-step frame.
               const double qdx = hc * gdx - hs * gdy, qdy = hs * gdx + hc * gdy;
-              const double khg = kappa * 2.0 * mat.shear_modulus_pa * gm.area * bb;
-              qx = rqx + khg * dt * qdx;
-              qy = rqy + khg * dt * qdy;
+              // Hourglass stiffness tensor k1 e1 e1 + k2 e2 e2 with k_i = kappa (4/3) E' A
+              // sum_I (b_I . e_i)^2, E' = E / (1 - nu^2): for a rectangle and kappa = 1 this is
+              // the exact plane-strain energy of the element bent along e_i (the mode's
+              // parasitic shear left out), i.e. the stiffness of Belytschko & Bindeman's (1993)
+              // assumed-strain stabilisation. It rotates with the element (objective).
+              const double k1 = mat.hourglass_coefficient * mat.hourglass_modulus_pa * gm.area * b11;
+              const double k2 = mat.hourglass_coefficient * mat.hourglass_modulus_pa * gm.area * b22;
+              const double q1 = qdx * e1x + qdy * e1y, q2 = -qdx * e1y + qdy * e1x;
+              const double fx1 = k1 * q1, fx2 = k2 * q2;
+              qx = rqx + dt * (fx1 * e1x - fx2 * e1y);
+              qy = rqy + dt * (fx1 * e1y + fx2 * e1x);
+              if (mat.kind == MaterialKind::kJ2Plastic) {
+                // The bending that an hourglass force Q_i stands for has the fibre stress
+                // amplitude 1.5 Q_i s_j, s_j = sqrt(sum_I (b_I . e_j)^2) (exact for a rectangle,
+                // with s_j = 1 / (2 * side length along e_j)). It is limited to the plane-strain
+                // yield stress 2 sigma_y / sqrt(3): the hourglass resistance of a strongly
+                // distorted plastic element never exceeds what its material could carry.
+                const double cap = 2.0 / std::sqrt(3.0) * mat.yield_stress_pa;
+                double c1q = qx * e1x + qy * e1y, c2q = -qx * e1y + qy * e1x;
+                const double sig1 = 1.5 * std::fabs(c1q) * std::sqrt(b22);
+                const double sig2 = 1.5 * std::fabs(c2q) * std::sqrt(b11);
+                if (sig1 > cap) c1q *= cap / sig1;
+                if (sig2 > cap) c2q *= cap / sig2;
+                qx = c1q * e1x - c2q * e1y;
+                qy = c1q * e1y + c2q * e1x;
+              }
               es.e_hourglass[e] += 0.5 * dt * ((rqx + qx) * qdx + (rqy + qy) * qdy);
 
               ev_rate = lxx + lyy;
@@ -274,7 +328,25 @@ void Model::element_pass(double dt) {
                 const double len = std::sqrt(gm.area);
                 const double cd = std::sqrt(mat.p_wave_modulus_pa / rho);
                 q_bulk = rho * len * (c0 * len * ev_rate * ev_rate - c1 * cd * ev_rate);
-                es.e_viscous[e] += q_bulk * (-ev_rate) * gm.area * dt;
+              }
+              // Work of the viscous pressure of the previous pass, q(n-1/2), whose forces acted
+              // at t(n) in the half kicks on either side of it: power -q A tr(D(v)), with the
+              // velocity at each kick's midpoint written with the rates of the two passes
+              // (v(n) interpolates v(n-1/2) and v(n+1/2) in proportion to the steps). Exact
+              // against the nodal force work for a fixed geometry even when the rate changes
+              // abruptly (a shock), which a q(n+1/2) tr D(n+1/2) estimate is not.
+              const double q_old = es.q_bulk[e];
+              if (q_old > 0.0) {
+                const double h0 = 0.5 * prev_dt, h1 = 0.5 * dt;
+                const double ev_old = es.ev_rate[e];
+                const double ev_n = (h1 * ev_old + h0 * ev_rate) / (h0 + h1);
+                double xn[4], yn[4];
+                for (int k = 0; k < 4; ++k) {
+                  xn[k] = x[k] - dt * vx[k];
+                  yn[k] = y[k] - dt * vy[k];
+                }
+                es.e_viscous[e] -= q_old * quad_area(xn, yn) *
+                                   (h0 * 0.5 * (ev_old + ev_n) + h1 * 0.5 * (ev_n + ev_rate));
               }
             }
           }
@@ -284,6 +356,8 @@ void Model::element_pass(double dt) {
           es.szz[e] = s.zz;
           es.hg_qx[e] = qx;
           es.hg_qy[e] = qy;
+          es.q_bulk[e] = q_bulk;
+          es.ev_rate[e] = ev_rate;
 
           const QuadGradient g = quad_gradient(x, y);
           double gam[4];
@@ -312,6 +386,7 @@ void Model::element_pass(double dt) {
       },
       kElementGrain);
 
+  if (dt > 0.0) last_dt_s_ = dt;
   const double* dts = es.dt_stable.data();
   critical_dt_s_ = controls_.safety_factor *
                    ordered_min(
@@ -370,6 +445,37 @@ void Model::apply_loads(double t_s) {
       fy[s[1]] += hy;
     }
   }
+  // Supports: the spring is an explicit force; the dashpot is kept as a per-node damping tensor
+  // C = sum c (L / 2) n n and integrated implicitly in the kicks, because with an impedance
+  // near the liner's own (rho c_p ~ 4e7 Pa s/m for copper, 1e7 for granite) the explicit
+  // dashpot sits at its own stability limit.
+  for (std::uint32_t n : support_nodes_) dash_xx_[n] = dash_xy_[n] = dash_yy_[n] = spring_[n] = 0.0;
+  for (const Support& sp : supports_) {
+    for (const Segment& s : sp.segments) {
+      const double dx = nodes.x[s[1]] - nodes.x[s[0]];
+      const double dy = nodes.y[s[1]] - nodes.y[s[0]];
+      const double len = std::hypot(dx, dy);
+      if (!(len > 0.0)) continue;
+      const double nx = dy / len, ny = -dx / len;
+      const double c = sp.impedance_pa_s_per_m * 0.5 * len;
+      for (std::uint32_t n : s) {
+        const double un = (nodes.x[n] - nodes.x0[n]) * nx + (nodes.y[n] - nodes.y0[n]) * ny;
+        const double t = -sp.stiffness_pa_per_m * un * 0.5 * len;
+        fx[n] += t * nx;
+        fy[n] += t * ny;
+        dash_xx_[n] += c * nx * nx;
+        dash_xy_[n] += c * nx * ny;
+        dash_yy_[n] += c * ny * ny;
+        spring_[n] += sp.stiffness_pa_per_m * 0.5 * len;
+      }
+    }
+  }
+  // A node on a spring k oscillates at omega^2 <= k / m on top of its element frequencies;
+  // dt <= 2 / omega (times the safety factor) keeps the spring stable too.
+  for (std::uint32_t n : support_nodes_)
+    if (spring_[n] > 0.0)
+      critical_dt_s_ = std::fmin(critical_dt_s_, controls_.safety_factor * 2.0 *
+                                                     std::sqrt(nodes.mass[n] / spring_[n]));
 }
 
 void Model::compute_forces(double t_s, double dt_s) {
@@ -381,11 +487,13 @@ void Model::compute_forces(double t_s, double dt_s) {
 // over the half step is h F . (v0 + v1) / 2; the sum over all forces then equals the change of
 // kinetic energy exactly, so the energy balance closes to round-off at the nodes and its
 // residual measures only the element (stress-work) side. A constrained component takes its
-// prescribed value and the reaction R = m (v1 - v0) / h - F is recorded.
+// prescribed value and the reaction R = m (v1 - v0) / h - F is recorded. Support dashpots act
+// with the end velocity v1 (implicit, unconditionally stable) and count as external forces.
 void Model::kick(double t_bc_s, double h, double drift_dt) {
   for (std::size_t c = 0; c < channels_.size(); ++c) channel_value_[c] = channels_[c](t_bc_s);
   const double alpha = controls_.mass_damping_per_s;
   const double* chan = channel_value_.data();
+  const bool has_dash = !support_nodes_.empty();
   NodeStore& ns = nodes;
   parallel_for(
       ns.size(),
@@ -395,23 +503,37 @@ void Model::kick(double t_bc_s, double h, double drift_dt) {
           const double fx = ns.fx_ext[n] - ns.fx_int[n];
           const double fy = ns.fy_ext[n] - ns.fy_int[n];
           const double vx0 = ns.vx[n], vy0 = ns.vy[n];
-          double vx1, vy1, rx = 0.0, ry = 0.0, dx = 0.0, dy = 0.0;
-          if (bc_x_[n] >= 0) {
-            vx1 = chan[bc_x_[n]] * bc_coef_x_[n];
-            rx = m * (vx1 - vx0) / h - fx;
+          const bool cx = bc_x_[n] >= 0, cy = bc_y_[n] >= 0;
+          const double dx = cx ? 0.0 : -alpha * m * vx0;
+          const double dy = cy ? 0.0 : -alpha * m * vy0;
+          double vx1 = cx ? chan[bc_x_[n]] * bc_coef_x_[n] : 0.0;
+          double vy1 = cy ? chan[bc_y_[n]] * bc_coef_y_[n] : 0.0;
+          // Free components: m (v1 - v0) = h (f + d - C v1), C the support dashpot tensor
+          // (zero for most nodes), solved for v1 with the constrained components known.
+          const double gx = m * vx0 + h * (fx + dx), gy = m * vy0 + h * (fy + dy);
+          if (!has_dash || (dash_xx_[n] == 0.0 && dash_yy_[n] == 0.0)) {
+            if (!cx) vx1 = gx / m;
+            if (!cy) vy1 = gy / m;
           } else {
-            dx = -alpha * m * vx0;
-            vx1 = vx0 + h * (fx + dx) / m;
+            const double cxx = h * dash_xx_[n], cxy = h * dash_xy_[n], cyy = h * dash_yy_[n];
+            if (!cx && !cy) {
+              const double a11 = m + cxx, a22 = m + cyy;
+              const double det = a11 * a22 - cxy * cxy;
+              vx1 = (a22 * gx - cxy * gy) / det;
+              vy1 = (a11 * gy - cxy * gx) / det;
+            } else if (!cx) {
+              vx1 = (gx - cxy * vy1) / (m + cxx);
+            } else if (!cy) {
+              vy1 = (gy - cxy * vx1) / (m + cyy);
+            }
           }
-          if (bc_y_[n] >= 0) {
-            vy1 = chan[bc_y_[n]] * bc_coef_y_[n];
-            ry = m * (vy1 - vy0) / h - fy;
-          } else {
-            dy = -alpha * m * vy0;
-            vy1 = vy0 + h * (fy + dy) / m;
-          }
+          const double fdx = has_dash ? -(dash_xx_[n] * vx1 + dash_xy_[n] * vy1) : 0.0;
+          const double fdy = has_dash ? -(dash_xy_[n] * vx1 + dash_yy_[n] * vy1) : 0.0;
+          const double rx = cx ? m * (vx1 - vx0) / h - (fx + fdx) : 0.0;
+          const double ry = cy ? m * (vy1 - vy0) / h - (fy + fdy) : 0.0;
           const double bx = 0.5 * (vx0 + vx1), by = 0.5 * (vy0 + vy1);
-          ns.work_ext[n] += h * ((ns.fx_ext[n] + rx) * bx + (ns.fy_ext[n] + ry) * by);
+          ns.work_ext[n] +=
+              h * ((ns.fx_ext[n] + fdx + rx) * bx + (ns.fy_ext[n] + fdy + ry) * by);
           ns.work_int[n] += h * (ns.fx_int[n] * bx + ns.fy_int[n] * by);
           ns.work_damp[n] += h * (dx * bx + dy * by);
           ns.fx_rct[n] = rx;

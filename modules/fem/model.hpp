@@ -28,9 +28,6 @@
 namespace rb::fem {
 
 struct Controls {
-  /// kappa of the hourglass stiffness k = kappa * 2 mu * A * sum_I (b_xI^2 + b_yI^2) (see
-  /// model.cpp). 0 switches hourglass control off.
-  double hourglass_coefficient = 0.05;
   /// Bulk viscosity in compression, q = rho l (c0 l ev^2 - c1 c ev) for ev = tr D < 0, l = sqrt(A)
   /// (von Neumann & Richtmyer 1950 quadratic term, Landshoff 1955 linear term).
   double bulk_viscosity_linear = 0.06;
@@ -38,8 +35,10 @@ struct Controls {
   /// Mass-proportional damping f = -alpha m v (1/s), for dynamic relaxation only; 0 by default.
   double mass_damping_per_s = 0.0;
   /// Factor on the element bound dt = L / c: covers the hourglass stiffness, the bulk viscosity
-  /// bound being an estimate and the change of geometry during a step.
-  double safety_factor = 0.9;
+  /// bound lagging a step behind a steepening compression and the change of geometry during a
+  /// step. 0.9 went unstable for a liner of E = 11.9 GPa under a sustained 15 GPa (an element
+  /// compressed to a quarter of its area within 1.3 us); 0.8 and below ran and agreed with 0.2.
+  double safety_factor = 0.8;
   QualityLimits limits;
 };
 
@@ -76,6 +75,14 @@ class Model {
   // --- Setup (before initialize) -------------------------------------------------------------
   /// Follower pressure (Pa, positive pushes into the body) on segments, on the current geometry.
   void add_pressure(std::vector<Segment> segments, TimeHistory pressure_pa);
+  /// Spring and dashpot support on segments, standing in for a surrounding medium: traction
+  /// t = -(k u.n + c v.n) n on each node's share of the segment (u the displacement from the
+  /// reference position, n the current outward normal). With c = rho_m c_p,m of the medium the
+  /// dashpot absorbs normally incident waves (Lysmer & Kuhlemeyer 1969); k = 2 mu_m / a is the
+  /// static stiffness of a cylindrical cavity of radius a in an infinite plane-strain medium
+  /// (Lamé). The spring is explicit, the dashpot implicit in the kicks.
+  void add_support(std::vector<Segment> segments, double stiffness_pa_per_m,
+                   double impedance_pa_s_per_m);
   /// Prescribed velocity (m/s) of a node set. A later constraint on the same node and component
   /// replaces an earlier one.
   void prescribe_velocity(const std::vector<std::uint32_t>& nodes, Direction direction,
@@ -138,13 +145,22 @@ class Model {
   Mesh mesh_;
   std::vector<Material> materials_;
   Controls controls_;
+  struct Support {
+    std::vector<Segment> segments;
+    double stiffness_pa_per_m, impedance_pa_s_per_m;
+  };
   std::vector<Pressure> pressures_;
+  std::vector<Support> supports_;
+  std::vector<std::uint32_t> support_nodes_;               // nodes on any support segment
+  std::vector<std::uint8_t> has_dash_;
+  std::vector<double> dash_xx_, dash_xy_, dash_yy_, spring_;  // per node, support nodes only
   std::vector<TimeHistory> channels_;     // prescribed-velocity histories
   std::vector<double> channel_value_;     // their values at the current kick
   std::vector<std::int32_t> bc_x_, bc_y_;  // channel per node and component, -1 = free
   std::vector<double> bc_coef_x_, bc_coef_y_;
   std::vector<std::uint32_t> incid_offset_, incid_item_;  // node -> 2 * (4 e + corner), sorted
   double critical_dt_s_ = 0.0;
+  double last_dt_s_ = 0.0;  // step of the previous element pass (viscous work bookkeeping)
   bool initialized_ = false;
 };
 

@@ -41,6 +41,9 @@ struct ElementStore {
   // Energies accumulated since the start (J/m): stress work int sigma : D dA dt (elastic +
   // plastic), plastic dissipation, hourglass work, bulk-viscosity dissipation.
   std::vector<double> e_stress_work, e_plastic, e_hourglass, e_viscous;
+  // Bulk-viscosity pressure applied with the forces of the last pass (Pa) and the volumetric
+  // strain rate tr D it came from (1/s).
+  std::vector<double> q_bulk, ev_rate;
   // Per step scratch written by the element loop: nodal forces (8 per element, gathered per node
   // in a fixed order), stable step of the element (s) and mesh-health flags.
   std::vector<double> force;
@@ -54,7 +57,7 @@ struct ElementStore {
     v("sxx", sxx); v("syy", syy); v("sxy", sxy); v("szz", szz); v("eps_p", eps_p);
     v("hg_qx", hg_qx); v("hg_qy", hg_qy); v("mass", mass);
     v("e_stress_work", e_stress_work); v("e_plastic", e_plastic); v("e_hourglass", e_hourglass);
-    v("e_viscous", e_viscous);
+    v("e_viscous", e_viscous); v("q_bulk", q_bulk); v("ev_rate", ev_rate);
   }
 };
 
