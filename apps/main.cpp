@@ -1,0 +1,74 @@
+// rockblast: loads a JSON case and runs it.
+//   rockblast run CASE.json --out DIR [--threads N] [--set key=value ...]
+//   rockblast check CASE.json [--set key=value ...]
+// Exit codes: 0 success, 2 invalid input, 3 numerical stop.
+#include <fstream>
+#include <iostream>
+#include <memory>
+
+#include <CLI/CLI.hpp>
+#include <spdlog/spdlog.h>
+#include <tbb/global_control.h>
+
+#include "engine/errors.hpp"
+#include "engine/simulation.hpp"
+#include "modules/registry.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"rockblast: 2D rock blasting with bonded disks, smoothed particles and finite elements"};
+  app.require_subcommand(1);
+  std::string case_file, out_dir, dot_file;
+  int threads = 2;
+  std::vector<std::string> sets;
+  std::string log_level = "info";
+
+  auto* run = app.add_subcommand("run", "run a case");
+  run->add_option("case", case_file, "case file (JSON)")->required();
+  run->add_option("--out", out_dir, "output folder (result.h5, result.xmf, summary.json)")
+      ->required();
+  run->add_option("--threads", threads, "worker threads")->check(CLI::Range(1, 256));
+  run->add_option("--set", sets, "override a case key: key.path=value (value as JSON)");
+  run->add_option("--log", log_level, "log level: debug, info, warn, error");
+
+  auto* check = app.add_subcommand("check", "validate a case and print the resolved set-up");
+  check->add_option("case", case_file, "case file (JSON)")->required();
+  check->add_option("--set", sets, "override a case key: key.path=value (value as JSON)");
+  check->add_option("--dot", dot_file, "also write the step graph as Graphviz DOT to this file");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? 0 : rb::kExitInput;
+  }
+  spdlog::set_level(spdlog::level::from_str(log_level));
+  spdlog::set_pattern("[%H:%M:%S.%e] %^%l%$ %v");
+  tbb::global_control limit(tbb::global_control::max_allowed_parallelism,
+                            static_cast<std::size_t>(threads));
+  try {
+    auto reader = rb::CaseReader::from_file(case_file, sets);
+    rb::Simulation sim(reader, rb::module_registry());
+    if (*check) {
+      auto d = sim.describe();
+      if (!dot_file.empty()) {
+        std::ofstream(dot_file) << d["graph_dot"].get<std::string>();
+      }
+      d.erase("graph_dot");
+      d["case"] = reader.json();
+      std::cout << d.dump(2) << std::endl;
+      return rb::kExitOk;
+    }
+    auto d = sim.describe();
+    for (auto& [name, m] : d["modules"].items()) spdlog::info("{}: {}", name, m.dump());
+    sim.run(out_dir, threads);
+    return rb::kExitOk;
+  } catch (const rb::InputError& e) {
+    spdlog::error("invalid input: {}", e.what());
+    return rb::kExitInput;
+  } catch (const rb::NumericalStop& e) {
+    return rb::kExitNumerical;
+  } catch (const std::exception& e) {
+    spdlog::error("{}", e.what());
+    return 1;
+  }
+}

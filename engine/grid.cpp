@@ -1,0 +1,206 @@
+#include "engine/grid.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numeric>
+
+#include "engine/parallel.hpp"
+
+namespace rb {
+namespace {
+
+// Uniform cells over the bounding box of the points; each cell's points in index order.
+struct Cells {
+  double x0 = 0, y0 = 0, size = 1;
+  std::int64_t nx = 1, ny = 1;
+  std::vector<std::uint32_t> start, items;
+
+  void build(std::span<const double> x, std::span<const double> y, double cell, double min_x,
+             double min_y, double max_x, double max_y) {
+    size = cell;
+    // Keep the number of cells proportional to the number of points even when a few points
+    // have flown far away: coarser cells stay correct, only slower.
+    const std::size_t n = x.size();
+    const double cap = 4.0 * static_cast<double>(std::max<std::size_t>(n, 16));
+    while (((max_x - min_x) / size + 1) * ((max_y - min_y) / size + 1) > cap) size *= 2;
+    x0 = min_x;
+    y0 = min_y;
+    nx = static_cast<std::int64_t>((max_x - min_x) / size) + 1;
+    ny = static_cast<std::int64_t>((max_y - min_y) / size) + 1;
+    start.assign(static_cast<std::size_t>(nx * ny) + 1, 0);
+    items.resize(n);
+    std::vector<std::uint32_t> cell_of(n);
+    for (std::size_t k = 0; k < n; ++k) {
+      cell_of[k] = static_cast<std::uint32_t>(cx(x[k]) + nx * cy(y[k]));
+      ++start[cell_of[k] + 1];
+    }
+    for (std::size_t c = 1; c < start.size(); ++c) start[c] += start[c - 1];
+    std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
+    for (std::size_t k = 0; k < n; ++k) items[fill[cell_of[k]]++] = static_cast<std::uint32_t>(k);
+  }
+  std::int64_t cx(double x) const {
+    return std::clamp<std::int64_t>(static_cast<std::int64_t>((x - x0) / size), 0, nx - 1);
+  }
+  std::int64_t cy(double y) const {
+    return std::clamp<std::int64_t>(static_cast<std::int64_t>((y - y0) / size), 0, ny - 1);
+  }
+};
+
+void bounds(std::span<const double> x, std::span<const double> y, double& lx, double& ly,
+            double& hx, double& hy) {
+  for (std::size_t k = 0; k < x.size(); ++k) {
+    lx = std::min(lx, x[k]);
+    hx = std::max(hx, x[k]);
+    ly = std::min(ly, y[k]);
+    hy = std::max(hy, y[k]);
+  }
+}
+
+double max_of(std::span<const double> v) {
+  double m = 0.0;
+  for (double r : v) m = std::max(m, r);
+  return m;
+}
+
+// Runs query(a, out_j) for every a in [0, na) in fixed blocks and concatenates the results in
+// block order, so the list is canonical whatever the thread count.
+template <class Query>
+PairList collect(std::size_t na, Query&& query) {
+  constexpr std::size_t kBlock = 2048;
+  const std::size_t blocks = (na + kBlock - 1) / kBlock;
+  std::vector<PairList> part(blocks);
+  parallel_for(
+      blocks,
+      [&](std::size_t b0, std::size_t b1) {
+        std::vector<std::uint32_t> js;
+        for (std::size_t b = b0; b < b1; ++b) {
+          PairList& p = part[b];
+          for (std::size_t a = b * kBlock; a < std::min(na, (b + 1) * kBlock); ++a) {
+            js.clear();
+            query(a, js);
+            std::sort(js.begin(), js.end());
+            for (auto j : js) {
+              p.i.push_back(static_cast<std::uint32_t>(a));
+              p.j.push_back(j);
+            }
+          }
+        }
+      },
+      1);
+  PairList out;
+  std::size_t total = 0;
+  for (const auto& p : part) total += p.size();
+  out.i.reserve(total);
+  out.j.reserve(total);
+  for (const auto& p : part) {
+    out.i.insert(out.i.end(), p.i.begin(), p.i.end());
+    out.j.insert(out.j.end(), p.j.begin(), p.j.end());
+  }
+  return out;
+}
+
+}  // namespace
+
+PairList find_pairs(std::span<const double> x, std::span<const double> y,
+                    std::span<const double> reach, double pad) {
+  const std::size_t n = x.size();
+  if (n < 2) return {};
+  double lx = std::numeric_limits<double>::infinity(), ly = lx, hx = -lx, hy = -lx;
+  bounds(x, y, lx, ly, hx, hy);
+  Cells cells;
+  const double rmax = max_of(reach);
+  cells.build(x, y, std::max(2.0 * rmax + pad, 1e-300), lx, ly, hx, hy);
+  return collect(n, [&](std::size_t a, std::vector<std::uint32_t>& js) {
+    const std::int64_t cx = cells.cx(x[a]), cy = cells.cy(y[a]);
+    for (std::int64_t gy = std::max<std::int64_t>(cy - 1, 0);
+         gy <= std::min(cy + 1, cells.ny - 1); ++gy)
+      for (std::int64_t gx = std::max<std::int64_t>(cx - 1, 0);
+           gx <= std::min(cx + 1, cells.nx - 1); ++gx) {
+        const auto c = static_cast<std::size_t>(gx + cells.nx * gy);
+        for (std::uint32_t s = cells.start[c]; s < cells.start[c + 1]; ++s) {
+          const std::uint32_t b = cells.items[s];
+          if (b <= a) continue;
+          const double dx = x[b] - x[a], dy = y[b] - y[a], cut = reach[a] + reach[b] + pad;
+          if (dx * dx + dy * dy < cut * cut) js.push_back(b);
+        }
+      }
+  });
+}
+
+PairList find_cross_pairs(std::span<const double> xa, std::span<const double> ya,
+                          std::span<const double> reach_a, std::span<const double> xb,
+                          std::span<const double> yb, std::span<const double> reach_b,
+                          double pad) {
+  if (xa.empty() || xb.empty()) return {};
+  double lx = std::numeric_limits<double>::infinity(), ly = lx, hx = -lx, hy = -lx;
+  bounds(xb, yb, lx, ly, hx, hy);
+  Cells cells;
+  const double rmax_b = max_of(reach_b), rmax_a = max_of(reach_a);
+  const double cell = std::max(rmax_a + rmax_b + pad, 1e-300);
+  cells.build(xb, yb, cell, lx, ly, hx, hy);
+  // A point of set a may lie outside b's box: look over as many cells as its reach needs.
+  return collect(xa.size(), [&](std::size_t a, std::vector<std::uint32_t>& js) {
+    const double r = reach_a[a] + rmax_b + pad;
+    const std::int64_t gx0 = cells.cx(xa[a] - r), gx1 = cells.cx(xa[a] + r);
+    const std::int64_t gy0 = cells.cy(ya[a] - r), gy1 = cells.cy(ya[a] + r);
+    if (xa[a] + r < lx || xa[a] - r > hx || ya[a] + r < ly || ya[a] - r > hy) return;
+    for (std::int64_t gy = gy0; gy <= gy1; ++gy)
+      for (std::int64_t gx = gx0; gx <= gx1; ++gx) {
+        const auto c = static_cast<std::size_t>(gx + cells.nx * gy);
+        for (std::uint32_t s = cells.start[c]; s < cells.start[c + 1]; ++s) {
+          const std::uint32_t b = cells.items[s];
+          const double dx = xb[b] - xa[a], dy = yb[b] - ya[a],
+                       cut = reach_a[a] + reach_b[b] + pad;
+          if (dx * dx + dy * dy < cut * cut) js.push_back(b);
+        }
+      }
+  });
+}
+
+Csr incidence(const PairList& pairs, std::size_t n) {
+  Csr csr;
+  csr.offset.assign(n + 1, 0);
+  for (std::size_t k = 0; k < pairs.size(); ++k) {
+    ++csr.offset[pairs.i[k] + 1];
+    ++csr.offset[pairs.j[k] + 1];
+  }
+  for (std::size_t e = 1; e <= n; ++e) csr.offset[e] += csr.offset[e - 1];
+  csr.item.resize(csr.offset[n]);
+  std::vector<std::uint32_t> fill(csr.offset.begin(), csr.offset.end() - 1);
+  for (std::size_t k = 0; k < pairs.size(); ++k) {
+    csr.item[fill[pairs.i[k]]++] = static_cast<std::uint32_t>(k);
+    csr.item[fill[pairs.j[k]]++] = static_cast<std::uint32_t>(k);
+  }
+  return csr;
+}
+
+std::vector<std::uint32_t> morton_order(std::span<const double> x, std::span<const double> y,
+                                        double cell_m) {
+  const std::size_t n = x.size();
+  std::vector<std::uint32_t> order(n);
+  std::iota(order.begin(), order.end(), 0u);
+  if (n == 0) return order;
+  double lx = std::numeric_limits<double>::infinity(), ly = lx, hx = -lx, hy = -lx;
+  bounds(x, y, lx, ly, hx, hy);
+  auto spread = [](std::uint64_t v) {  // interleave the low 32 bits with zeros
+    v &= 0xffffffffull;
+    v = (v | (v << 16)) & 0x0000ffff0000ffffull;
+    v = (v | (v << 8)) & 0x00ff00ff00ff00ffull;
+    v = (v | (v << 4)) & 0x0f0f0f0f0f0f0f0full;
+    v = (v | (v << 2)) & 0x3333333333333333ull;
+    v = (v | (v << 1)) & 0x5555555555555555ull;
+    return v;
+  };
+  std::vector<std::uint64_t> code(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    const auto ix = static_cast<std::uint64_t>(std::clamp((x[k] - lx) / cell_m, 0.0, 4.0e9));
+    const auto iy = static_cast<std::uint64_t>(std::clamp((y[k] - ly) / cell_m, 0.0, 4.0e9));
+    code[k] = spread(ix) | (spread(iy) << 1);
+  }
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::uint32_t a, std::uint32_t b) { return code[a] < code[b]; });
+  return order;
+}
+
+}  // namespace rb

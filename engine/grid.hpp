@@ -1,0 +1,45 @@
+#pragma once
+// Cell-list neighbour search shared by every particle module (disks, gas, coupling). Results are
+// returned in a canonical order (sorted by first then second index), independent of threads.
+#include <cstdint>
+#include <span>
+#include <vector>
+
+namespace rb {
+
+/// Candidate pairs (i[k], j[k]); for find_pairs i < j. Sorted by (i, j).
+struct PairList {
+  std::vector<std::uint32_t> i, j;
+  std::size_t size() const { return i.size(); }
+  void clear() {
+    i.clear();
+    j.clear();
+  }
+};
+
+/// Compressed rows: for entity e, item[offset[e] .. offset[e+1]) in increasing order.
+struct Csr {
+  std::vector<std::uint32_t> offset, item;
+  std::size_t rows() const { return offset.empty() ? 0 : offset.size() - 1; }
+};
+
+/// All pairs i < j of one point set with |x_i - x_j| < reach_i + reach_j + pad.
+PairList find_pairs(std::span<const double> x, std::span<const double> y,
+                    std::span<const double> reach, double pad);
+
+/// All pairs (a, b) between two point sets with |x_a - x_b| < reach_a + reach_b + pad, sorted
+/// by (a, b). Used by coupling between modules.
+PairList find_cross_pairs(std::span<const double> xa, std::span<const double> ya,
+                          std::span<const double> reach_a, std::span<const double> xb,
+                          std::span<const double> yb, std::span<const double> reach_b, double pad);
+
+/// For each of n entities, the indices k of the pairs it belongs to (as i or j), increasing:
+/// the fixed order in which per-pair forces are gathered.
+Csr incidence(const PairList& pairs, std::size_t n);
+
+/// A permutation new_to_old ordering points along a Morton (Z-order) curve of cells of the
+/// given size, for memory locality of neighbour loops. Ties keep index order.
+std::vector<std::uint32_t> morton_order(std::span<const double> x, std::span<const double> y,
+                                        double cell_m);
+
+}  // namespace rb

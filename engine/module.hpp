@@ -1,0 +1,63 @@
+#pragma once
+// A physics module: owns its laws, its loops and its step size; attaches tasks to the step
+// graph; declares and writes its own output. The engine knows modules only through this
+// interface and the registry the application passes in.
+#include <functional>
+#include <memory>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "engine/case.hpp"
+#include "engine/graph.hpp"
+#include "engine/output.hpp"
+#include "engine/scene.hpp"
+#include "engine/soa.hpp"
+
+namespace rb {
+
+class Module {
+ public:
+  virtual ~Module() = default;
+  virtual std::string_view name() const = 0;
+
+  /// The module's own stability limit, s, safety factor included.
+  virtual double critical_dt_s() const = 0;
+  /// Sets the step this module's integration uses.
+  virtual void set_dt_s(double dt_s) = 0;
+  virtual double dt_s() const = 0;
+
+  /// Adds the module's tasks to the stages of the step.
+  virtual void attach(StepGraph& graph) = 0;
+
+  /// Declares series columns, frame sets and logs; called once before the file starts.
+  virtual void declare_output(ResultFile& out) = 0;
+  /// Appends the module's series values, in declared order.
+  virtual void sample_series(std::vector<double>& row) = 0;
+  virtual void write_frame(ResultFile& out, double t_s) = 0;
+  /// Writes events gathered since the last call (e.g. cracks). Called every step.
+  virtual void write_events(ResultFile&) {}
+
+  /// Bytes of the physical state, in stable-id order.
+  virtual void hash_state(StateHasher& h) const = 0;
+  virtual void summarize(nlohmann::json& out) const = 0;
+  /// Estimated cost of one step, in entity-steps (for `rockblast check`).
+  virtual double entities() const = 0;
+  /// Describes the resolved set-up (counts, parameters) for `rockblast check` and the log.
+  virtual nlohmann::json describe() const = 0;
+};
+
+using ModuleFactory = std::function<std::unique_ptr<Module>(const CaseNode&, Scene&)>;
+
+struct ModuleEntry {
+  std::string name;
+  std::string summary;
+  ModuleFactory make;
+};
+
+/// The modules an application offers, in the fixed order they are built and stepped.
+using ModuleRegistry = std::vector<ModuleEntry>;
+
+}  // namespace rb

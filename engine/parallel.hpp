@@ -1,0 +1,69 @@
+#pragma once
+// Deterministic parallel loops. Every index is owned by exactly one task and reductions are
+// evaluated over a fixed chunking of the index range and then combined in chunk order, so the
+// result is bit-identical whatever the number of threads or the scheduling.
+#include <algorithm>
+#include <cstddef>
+#include <vector>
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/partitioner.h>
+
+namespace rb {
+
+/// Fixed chunk length of ordered reductions. Part of the numerical definition of every reduced
+/// quantity: changing it changes the last bits of sums, never their thread dependence.
+inline constexpr std::size_t kReduceChunk = 4096;
+
+/// body(begin, end) over [0, n), statically partitioned.
+template <class Body>
+void parallel_for(std::size_t n, Body&& body, std::size_t grain = 1024) {
+  if (n == 0) return;
+  if (n <= grain) {
+    body(std::size_t{0}, n);
+    return;
+  }
+  tbb::parallel_for(
+      tbb::blocked_range<std::size_t>(0, n, grain),
+      [&](const tbb::blocked_range<std::size_t>& r) { body(r.begin(), r.end()); },
+      tbb::static_partitioner());
+}
+
+/// Sum of chunk(begin, end) over fixed chunks of kReduceChunk items, combined in order.
+template <class Chunk>
+double ordered_sum(std::size_t n, Chunk&& chunk) {
+  const std::size_t chunks = (n + kReduceChunk - 1) / kReduceChunk;
+  if (chunks <= 1) return n == 0 ? 0.0 : chunk(std::size_t{0}, n);
+  std::vector<double> part(chunks);
+  parallel_for(
+      chunks,
+      [&](std::size_t b, std::size_t e) {
+        for (std::size_t c = b; c < e; ++c)
+          part[c] = chunk(c * kReduceChunk, std::min(n, (c + 1) * kReduceChunk));
+      },
+      1);
+  double s = 0.0;
+  for (double p : part) s += p;
+  return s;
+}
+
+/// Maximum of chunk(begin, end) over fixed chunks (max is order-independent, but the same
+/// structure keeps one idiom for all reductions). Returns `empty` for n == 0.
+template <class Chunk>
+double ordered_max(std::size_t n, Chunk&& chunk, double empty = 0.0) {
+  const std::size_t chunks = (n + kReduceChunk - 1) / kReduceChunk;
+  if (n == 0) return empty;
+  if (chunks == 1) return chunk(std::size_t{0}, n);
+  std::vector<double> part(chunks);
+  parallel_for(
+      chunks,
+      [&](std::size_t b, std::size_t e) {
+        for (std::size_t c = b; c < e; ++c)
+          part[c] = chunk(c * kReduceChunk, std::min(n, (c + 1) * kReduceChunk));
+      },
+      1);
+  return *std::max_element(part.begin(), part.end());
+}
+
+}  // namespace rb

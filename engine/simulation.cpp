@@ -1,0 +1,252 @@
+#include "engine/simulation.hpp"
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <csignal>
+#include <fstream>
+#include <iomanip>
+#include <sstream>
+
+#include <spdlog/spdlog.h>
+
+#include "engine/errors.hpp"
+#include "engine/output.hpp"
+
+namespace rb {
+namespace {
+
+std::atomic<bool> g_stop_requested{false};
+
+std::string hex64(std::uint64_t v) {
+  std::ostringstream os;
+  os << std::hex << std::setw(16) << std::setfill('0') << v;
+  return os.str();
+}
+
+std::string human_time(double s) {
+  std::ostringstream os;
+  os.precision(3);
+  if (s < 1e-6)
+    os << s * 1e9 << " ns";
+  else if (s < 1e-3)
+    os << s * 1e6 << " us";
+  else if (s < 1)
+    os << s * 1e3 << " ms";
+  else
+    os << s << " s";
+  return os.str();
+}
+
+}  // namespace
+
+void Simulation::request_stop() { g_stop_requested = true; }
+
+Simulation::Simulation(CaseReader& reader, const ModuleRegistry& registry)
+    : case_json_(reader.json()) {
+  CaseNode root = reader.root();
+  CaseNode mods = root.object("modules");
+  std::vector<std::string> declared = mods.keys();
+  if (declared.empty()) mods.fail("", "declare at least one module");
+  for (const auto& name : declared) {
+    bool known = false;
+    for (const auto& e : registry) known = known || e.name == name;
+    if (!known) {
+      std::string list;
+      for (const auto& e : registry) list += (list.empty() ? "" : ", ") + e.name;
+      mods.fail(name, "unknown module; available: " + list);
+    }
+  }
+  // Registry order, not file order: the step is the same however the case is written.
+  for (const auto& e : registry)
+    for (const auto& name : declared)
+      if (name == e.name) modules_.push_back(e.make(mods.object(name), scene_));
+
+  CaseNode t = root.object("time");
+  time_.end_s = t.number("end_s", positive());
+  time_.critical_dt_s = std::numeric_limits<double>::infinity();
+  std::string limiting;
+  for (const auto& m : modules_) {
+    const double dt = m->critical_dt_s();
+    if (dt < time_.critical_dt_s) {
+      time_.critical_dt_s = dt;
+      limiting = std::string(m->name());
+    }
+  }
+  const auto& dt_value = t.raw("dt_s");
+  if (dt_value.is_string() && dt_value.get<std::string>() == "auto") {
+    time_.dt_auto = true;
+    time_.dt_s = time_.critical_dt_s;
+  } else if (dt_value.is_number() && dt_value.get<double>() > 0) {
+    time_.dt_auto = false;
+    time_.dt_s = dt_value.get<double>();
+    const bool force = t.boolean_or("force_dt", false);
+    if (time_.dt_s > time_.critical_dt_s && !force) {
+      std::ostringstream os;
+      os.precision(4);
+      os << "time.dt_s: " << time_.dt_s << " s exceeds the critical step " << time_.critical_dt_s
+         << " s of module " << limiting
+         << " (its safety factor included); lower it, use \"auto\", or set time.force_dt "
+            "to true to run unstable on purpose";
+      throw InputError(os.str());
+    }
+  } else {
+    throw InputError("time.dt_s: must be \"auto\" or a step in seconds > 0, got " +
+                     dt_value.dump());
+  }
+  if (!(time_.dt_s < time_.end_s))
+    throw InputError("time.end_s: must be longer than one step (" + human_time(time_.dt_s) + ")");
+
+  CaseNode o = root.object("output");
+  output_.series_interval_s = o.number("series_interval_s", positive());
+  output_.frame_interval_s = o.number_or("frame_interval_s", 0.0, non_negative());
+  output_.progress_interval_wall_s = o.number_or("progress_interval_wall_s", 2.0, positive());
+
+  reader.check_all_read();
+
+  for (auto& m : modules_) m->set_dt_s(time_.dt_s);
+  for (auto& m : modules_) m->attach(graph_);
+  graph_.build();
+}
+
+Simulation::~Simulation() = default;
+
+nlohmann::json Simulation::describe() const {
+  nlohmann::json j;
+  j["time"] = {{"end_s", time_.end_s},
+               {"dt_s", time_.dt_s},
+               {"dt_auto", time_.dt_auto},
+               {"critical_dt_s", time_.critical_dt_s},
+               {"steps", static_cast<std::int64_t>(std::ceil(time_.end_s / time_.dt_s - 1e-9))}};
+  double entity_steps = 0;
+  for (const auto& m : modules_) {
+    j["modules"][std::string(m->name())] = m->describe();
+    entity_steps += m->entities();
+  }
+  j["estimated_entity_steps"] = entity_steps * j["time"]["steps"].get<double>();
+  // Measured on the reference machine: about 30 ns per disk-step on two threads.
+  j["estimated_wall_s_2_threads"] = j["estimated_entity_steps"].get<double>() * 30e-9;
+  j["graph_dot"] = graph_.dot();
+  return j;
+}
+
+std::uint64_t Simulation::state_hash() const {
+  StateHasher h;
+  for (const auto& m : modules_) m->hash_state(h);
+  return h.value();
+}
+
+nlohmann::json Simulation::run(const std::filesystem::path& out_dir, int threads) {
+  std::filesystem::create_directories(out_dir);
+  ResultFile out(out_dir / "result.h5");
+  out.set_text_attribute("case", case_json_.dump(2));
+  out.set_text_attribute("program", "rockblast");
+  out.add_series_column("time_s", "s");
+  out.add_series_column("step", "1");
+  for (auto& m : modules_) m->declare_output(out);
+  out.start();
+
+  const auto steps = static_cast<std::int64_t>(std::ceil(time_.end_s / time_.dt_s - 1e-9));
+  const auto series_every = std::max<std::int64_t>(
+      1, static_cast<std::int64_t>(std::llround(output_.series_interval_s / time_.dt_s)));
+  const auto frame_every =
+      output_.frame_interval_s > 0
+          ? std::max<std::int64_t>(
+                1, static_cast<std::int64_t>(std::llround(output_.frame_interval_s / time_.dt_s)))
+          : steps;
+
+  std::vector<double> row;
+  auto sample = [&](std::int64_t step) {
+    row.clear();
+    row.push_back(static_cast<double>(step) * time_.dt_s);
+    row.push_back(static_cast<double>(step));
+    for (auto& m : modules_) m->sample_series(row);
+    out.append_series(row);
+  };
+  auto frame = [&](std::int64_t step) {
+    for (auto& m : modules_) m->write_frame(out, static_cast<double>(step) * time_.dt_s);
+  };
+
+  g_stop_requested = false;
+  auto on_signal = [](int) { Simulation::request_stop(); };
+  auto old_int = std::signal(SIGINT, on_signal);
+  auto old_term = std::signal(SIGTERM, on_signal);
+
+  spdlog::info("running {} steps of {} to {} on {} thread(s)", steps, human_time(time_.dt_s),
+               human_time(time_.end_s), threads);
+  const auto wall0 = std::chrono::steady_clock::now();
+  auto last_report = wall0;
+  std::int64_t last_step = 0;
+  std::string status = "completed", message;
+  std::int64_t step = 0;
+  sample(0);
+  frame(0);
+  out.flush();
+  try {
+    for (step = 0; step < steps; ++step) {
+      graph_.run({static_cast<double>(step) * time_.dt_s, step});
+      const std::int64_t done = step + 1;
+      for (auto& m : modules_) m->write_events(out);
+      if (done % series_every == 0 || done == steps) sample(done);
+      if (done % frame_every == 0 || done == steps) frame(done);
+      const auto now = std::chrono::steady_clock::now();
+      const double since = std::chrono::duration<double>(now - last_report).count();
+      if (since >= output_.progress_interval_wall_s) {
+        const double rate = static_cast<double>(done - last_step) / since;
+        spdlog::info("t = {} of {} ({:.1f} %), {:.0f} steps/s, ETA {:.0f} s",
+                     human_time(done * time_.dt_s), human_time(time_.end_s),
+                     100.0 * done / steps, rate, (steps - done) / std::max(rate, 1e-9));
+        last_report = now;
+        last_step = done;
+        out.flush();
+      }
+      if (g_stop_requested) {
+        status = "interrupted";
+        message = "stopped by a signal";
+        ++step;
+        break;
+      }
+    }
+  } catch (const NumericalStop& e) {
+    status = "numerical_stop";
+    message = e.what();
+    spdlog::error("numerical stop at t = {}: {}", human_time(step * time_.dt_s), message);
+    sample(step);
+    frame(step);
+  }
+  std::signal(SIGINT, old_int);
+  std::signal(SIGTERM, old_term);
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  const std::int64_t done = status == "completed" ? steps : step;
+  out.close();
+
+  nlohmann::json summary;
+  summary["status"] = status;
+  if (!message.empty()) summary["message"] = message;
+  summary["steps"] = done;
+  summary["dt_s"] = time_.dt_s;
+  summary["critical_dt_s"] = time_.critical_dt_s;
+  summary["t_end_s"] = static_cast<double>(done) * time_.dt_s;
+  summary["wall_time_s"] = wall;
+  summary["threads"] = threads;
+  summary["state_hash"] = hex64(state_hash());
+  double entities = 0;
+  for (const auto& m : modules_) entities += m->entities();
+  summary["ns_per_entity_step"] = done ? wall * 1e9 / (entities * done) : 0.0;
+  for (const auto& m : modules_) {
+    nlohmann::json ms;
+    m->summarize(ms);
+    summary["modules"][std::string(m->name())] = ms;
+  }
+  {
+    std::ofstream sj(out_dir / "summary.json");
+    sj << summary.dump(2) << "\n";
+  }
+  spdlog::info("{}: {} steps in {:.2f} s wall, state_hash {}", status, done, wall,
+               summary["state_hash"].get<std::string>());
+  if (status == "numerical_stop") throw NumericalStop(message);
+  return summary;
+}
+
+}  // namespace rb

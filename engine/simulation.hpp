@@ -1,0 +1,60 @@
+#pragma once
+// The run: reads the case, builds the modules the case declares, chooses the step, builds the
+// step graph once and runs it to the end time, writing result.h5 and summary.json.
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "engine/case.hpp"
+#include "engine/graph.hpp"
+#include "engine/module.hpp"
+#include "engine/scene.hpp"
+
+namespace rb {
+
+struct TimeControl {
+  double end_s = 0.0;
+  double dt_s = 0.0;           // the step used
+  double critical_dt_s = 0.0;  // min over modules, safety included
+  bool dt_auto = true;
+};
+
+struct OutputControl {
+  double series_interval_s = 0.0;
+  double frame_interval_s = 0.0;  // 0: no frames but the first and the last
+  double progress_interval_wall_s = 2.0;
+};
+
+class Simulation {
+ public:
+  /// Builds everything from the case; throws InputError naming the key on bad input.
+  Simulation(CaseReader& reader, const ModuleRegistry& registry);
+  ~Simulation();
+
+  /// Resolved set-up: modules, counts, time step, estimated cost.
+  nlohmann::json describe() const;
+  /// Runs to the end time, writing into out_dir. Returns the summary (also written as
+  /// summary.json). A NumericalStop is rethrown after output and summary are written.
+  nlohmann::json run(const std::filesystem::path& out_dir, int threads);
+
+  Scene& scene() { return scene_; }
+  const std::vector<std::unique_ptr<Module>>& modules() const { return modules_; }
+  const TimeControl& time() const { return time_; }
+  StepGraph& graph() { return graph_; }
+  std::uint64_t state_hash() const;
+  /// Requests a clean stop at the end of the current step (signal handlers use it).
+  static void request_stop();
+
+ private:
+  Scene scene_;
+  std::vector<std::unique_ptr<Module>> modules_;
+  TimeControl time_;
+  OutputControl output_;
+  StepGraph graph_;
+  nlohmann::json case_json_;
+};
+
+}  // namespace rb

@@ -1,0 +1,838 @@
+#include "modules/dem/dem_module.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <sstream>
+
+#include <spdlog/spdlog.h>
+
+#include "engine/errors.hpp"
+#include "engine/parallel.hpp"
+
+namespace rb::dem {
+namespace {
+
+ContactMaterial read_material(const CaseNode& n, double strength_factor) {
+  ContactMaterial m;
+  m.kn_pa = n.number("kn_pa", positive());
+  m.ks_pa = n.number("ks_pa", positive());
+  m.nb_n_per_m = n.number("normal_bond_n_per_m", positive()) * strength_factor;
+  m.sb_n_per_m = n.number("shear_bond_n_per_m", positive()) * strength_factor;
+  m.friction = n.number("friction", non_negative());
+  return m;
+}
+
+constexpr double kPi = std::numbers::pi;
+
+}  // namespace
+
+DemModule::DemModule(const CaseNode& node, Scene& scene)
+    : scene_(scene), disks_(scene.disks), contacts_(scene.contacts) {
+  density_kg_per_m3_ = node.number("density_kg_per_m3", positive());
+  {
+    CaseNode c = node.object("contact");
+    const double factor = c.number_or("strength_factor", 1.0, positive());
+    materials_.push_back(read_material(c, factor));
+  }
+  if (auto jn = node.object_opt("joints")) {
+    materials_.push_back(read_material(jn->object("contact"), 1.0));
+    for (const auto& j : jn->objects("planes")) {
+      const auto p = j.numbers("point_m", 2, any_number());
+      const double deg = j.number("direction_deg", between(-360, 360));
+      joints_.push_back({p[0], p[1], std::cos(deg * kPi / 180), std::sin(deg * kPi / 180)});
+    }
+    if (joints_.empty()) jn->fail("planes", "list at least one joint plane or remove \"joints\"");
+  }
+  damping_ = node.number_or("local_damping", 0.0, between(0.0, 0.9));
+  safety_factor_ = node.number_or("safety_factor", 0.25, {0.0, 1.0, true, false});
+  reorder_every_ = static_cast<int>(node.integer_or("reorder_every_rebuilds", 32, at_least(0)));
+  build_specimen(node.object("specimen"));
+  double rmin = disks_.radius_m.empty() ? 0 : disks_.radius_m[0];
+  for (double r : disks_.radius_m) rmin = std::min(rmin, r);
+  skin_m_ = node.number_or("neighbour_skin_m", 0.2 * rmin, positive());
+  read_loading(node.object_opt("loading") ? node.object("loading") : node);
+
+  // Stable step of the disk springs: sqrt(m/k) for the lightest disk and the stiffest spring
+  // (the single-contact oscillator limit is 2*sqrt(m/k); several contacts and the
+  // tangential-rotational coupling (effective 3*ks) lower it, see ARCHITECTURE.md).
+  double kmax = 0;
+  for (const auto& m : materials_) kmax = std::max({kmax, m.kn_pa, m.ks_pa});
+  double mmin = std::numeric_limits<double>::infinity();
+  for (double m : disks_.mass_kg) mmin = std::min(mmin, m);
+  critical_dt_s_ = safety_factor_ * std::sqrt(mmin / kmax);
+
+  damping_scratch_.assign(damping_ > 0 ? disks_.size() : 0, 0.0);
+  rebuild_neighbours(true);
+  // Bonds at all initially touching pairs, cemented stress-free in the packed state.
+  for (std::size_t c = 0; c < contacts_.size(); ++c) {
+    const auto a = contacts_.i[c], b = contacts_.j[c];
+    const double gap = std::hypot(disks_.x[b] - disks_.x[a], disks_.y[b] - disks_.y[a]) -
+                       disks_.radius_m[a] - disks_.radius_m[b];
+    if (gap <= bond_gap_tolerance_m_) {
+      contacts_.flags[c] = kBonded | kWasBonded;
+      contacts_.un_ref_m[c] = -gap;
+    }
+  }
+  // Forces of the initial state, for the first half kick.
+  external_loads(0.0);
+  contact_forces();
+  gather();
+  initial_energy_j_ = kinetic_energy() + strain_energy();
+  load_power_w_ = 0.0;
+  for (std::size_t k = 0; k < load_disk_.size(); ++k) {
+    const auto d = load_disk_[k];
+    load_power_w_ += disks_.fx_ext[d] * disks_.vx[d] + disks_.fy_ext[d] * disks_.vy[d];
+  }
+}
+
+void DemModule::build_specimen(const CaseNode& n) {
+  Packing pk;
+  const std::string shape = n.choice("shape", {"disc", "rectangle", "list"});
+  if (shape == "list") {
+    // Explicit disks [[x_m, y_m, radius_m], ...], for small verification set-ups.
+    const auto& list = n.raw("disks");
+    if (!list.is_array() || list.empty())
+      n.fail("disks", "must be a non-empty array of [x_m, y_m, radius_m]");
+    for (std::size_t k = 0; k < list.size(); ++k) {
+      const auto& d = list[k];
+      if (!d.is_array() || d.size() != 3 || !d[0].is_number() || !d[1].is_number() ||
+          !d[2].is_number() || !(d[2].get<double>() > 0))
+        n.fail("disks", "element " + std::to_string(k) +
+                            " must be [x_m, y_m, radius_m] with radius_m > 0, got " + d.dump());
+      pk.x.push_back(d[0].get<double>());
+      pk.y.push_back(d[1].get<double>());
+      pk.r.push_back(d[2].get<double>());
+    }
+    shape_.kind = SpecimenShape::Kind::kRectangle;
+    packing_stats_ = {};
+    packing_stats_.disks = pk.size();
+  } else {
+    PackingParams p;
+    if (shape == "disc") {
+      p.shape.kind = SpecimenShape::Kind::kDisc;
+      p.shape.diameter_m = n.number("diameter_m", positive());
+      p.shape.borehole_diameter_m = n.number_or("borehole_diameter_m", 0.0, non_negative());
+      if (p.shape.borehole_diameter_m >= p.shape.diameter_m)
+        n.fail("borehole_diameter_m", "must be smaller than diameter_m");
+    } else {
+      p.shape.kind = SpecimenShape::Kind::kRectangle;
+      p.shape.width_m = n.number("width_m", positive());
+      p.shape.height_m = n.number("height_m", positive());
+    }
+    p.radius_min_m = n.number("radius_min_m", positive());
+    p.radius_max_m = n.number("radius_max_m", positive());
+    if (p.radius_max_m < p.radius_min_m)
+      n.fail("radius_max_m", "must be >= radius_min_m");
+    const double smallest =
+        p.shape.kind == SpecimenShape::Kind::kDisc
+            ? 0.5 * (p.shape.diameter_m - p.shape.borehole_diameter_m)
+            : std::min(p.shape.width_m, p.shape.height_m);
+    if (smallest < 6 * p.radius_max_m)
+      n.fail("radius_max_m", "disks too large for the specimen: it must be at least 6 disk radii "
+                             "across; use smaller radii or a larger specimen");
+    const double est = specimen_area(p.shape) * 0.83 /
+                       (kPi * (p.radius_min_m * p.radius_min_m + p.radius_min_m * p.radius_max_m +
+                               p.radius_max_m * p.radius_max_m) / 3);
+    if (est > 5e6)
+      n.fail("radius_min_m", "would give about " + std::to_string(static_cast<long>(est)) +
+                                 " disks (limit 5,000,000); use larger radii");
+    p.seed = static_cast<std::uint64_t>(n.integer_or("seed", 1, at_least(0)));
+    const bool cache = n.boolean_or("cache", true);
+    if (cache) {
+      pk = cached_packing(p, default_cache_dir(), packing_stats_);
+    } else {
+      pk = generate_packing(p);
+      packing_stats_ = rb::dem::packing_stats(pk, p.shape);
+    }
+    shape_ = p.shape;
+  }
+  bond_gap_tolerance_m_ = n.number_or("bond_gap_tolerance_m", 1e-9, non_negative());
+
+  // Overlapping geometry is refused: the bonded state would start loaded.
+  {
+    const PairList pairs = find_pairs(pk.x, pk.y, pk.r, 0.0);
+    for (std::size_t k = 0; k < pairs.size(); ++k) {
+      const auto a = pairs.i[k], b = pairs.j[k];
+      const double ov = pk.r[a] + pk.r[b] - std::hypot(pk.x[b] - pk.x[a], pk.y[b] - pk.y[a]);
+      if (ov > std::max(bond_gap_tolerance_m_, 1e-12 * pk.r[a])) {
+        std::ostringstream os;
+        os.precision(6);
+        os << "disks " << a << " and " << b << " overlap by " << ov << " m (at " << pk.x[a]
+           << ", " << pk.y[a] << "); move them apart so that they at most touch";
+        n.fail(shape == "list" ? "disks" : "shape", os.str());
+      }
+    }
+  }
+
+  const std::size_t count = pk.size();
+  disks_.resize(count);
+  for (std::size_t k = 0; k < count; ++k) {
+    disks_.id[k] = static_cast<std::uint32_t>(k);
+    disks_.x[k] = pk.x[k];
+    disks_.y[k] = pk.y[k];
+    disks_.radius_m[k] = pk.r[k];
+    disks_.mass_kg[k] = density_kg_per_m3_ * kPi * pk.r[k] * pk.r[k];
+    disks_.inertia_kg_m2[k] = 0.5 * disks_.mass_kg[k] * pk.r[k] * pk.r[k];
+  }
+}
+
+void DemModule::read_loading(const CaseNode& node) {
+  if (auto bp = node.object_opt("borehole_pressure")) {
+    has_pressure_ = true;
+    pulse_.peak_pa = bp->number("peak_pa", positive());
+    pulse_.rise_time_s = bp->number("rise_time_s", positive());
+    pulse_.decay_time_s = bp->number("decay_time_s", positive());
+    rays_ = static_cast<int>(bp->integer_or("rays", 4096, between(16, 1 << 20)));
+    if (shape_.kind != SpecimenShape::Kind::kDisc || shape_.borehole_diameter_m <= 0)
+      bp->fail("peak_pa", "a borehole pressure needs a disc specimen with borehole_diameter_m > 0");
+    borehole_radius_m_ = 0.5 * shape_.borehole_diameter_m;
+    setup_borehole_rays();
+  }
+  auto groups = [&](const char* key, bool hold) {
+    if (!node.has(key)) return;
+    for (const auto& g : node.objects(key)) {
+      VelocityGroup vg;
+      vg.region = read_region(g.object("region"));
+      if (g.has("radial_velocity_m_per_s")) {
+        vg.radial = true;
+        vg.v_radial = g.number("radial_velocity_m_per_s", any_number());
+        if (vg.region.kind != Region::Kind::kAnnulus)
+          g.fail("radial_velocity_m_per_s", "needs an annulus region (its centre is the origin)");
+      } else {
+        const auto v = g.numbers("velocity_m_per_s", 2, any_number());
+        vg.vx = v[0];
+        vg.vy = v[1];
+      }
+      for (std::uint32_t d = 0; d < disks_.size(); ++d)
+        if (vg.region.contains(disks_.x[d], disks_.y[d])) vg.disks.push_back(d);
+      if (vg.disks.empty())
+        g.fail("region", "selects no disk; check its coordinates against the specimen");
+      for (auto d : vg.disks) {
+        double vx = vg.vx, vy = vg.vy;
+        if (vg.radial) {
+          const double dx = disks_.x[d] - vg.region.cx, dy = disks_.y[d] - vg.region.cy;
+          const double r = std::hypot(dx, dy);
+          vx = r > 0 ? vg.v_radial * dx / r : 0.0;
+          vy = r > 0 ? vg.v_radial * dy / r : 0.0;
+        }
+        disks_.vx[d] = vx;
+        disks_.vy[d] = vy;
+        if (hold) disks_.prescribed[d] = 1;
+      }
+      if (hold) prescribed_.push_back(std::move(vg));
+    }
+  };
+  groups("initial_velocity", false);
+  groups("prescribed_velocity", true);
+  for (std::uint32_t d = 0; d < disks_.size(); ++d)
+    if (disks_.prescribed[d]) prescribed_disks_.push_back(d);
+}
+
+void DemModule::setup_borehole_rays() {
+  // Each of `rays_` rays from the borehole centre carries the force P*R*dtheta of its sector
+  // to the first disk it meets: the pressure acts on the exposed wall, and the total equals
+  // P times the perimeter exactly.
+  const double reach = borehole_radius_m_ + 4.0 * *std::max_element(disks_.radius_m.begin(),
+                                                                      disks_.radius_m.end());
+  std::vector<std::uint32_t> near;
+  for (std::uint32_t d = 0; d < disks_.size(); ++d)
+    if (std::hypot(disks_.x[d], disks_.y[d]) - disks_.radius_m[d] < reach) near.push_back(d);
+  std::vector<double> ux(disks_.size(), 0.0), uy(disks_.size(), 0.0);
+  const double dtheta = 2 * kPi / rays_;
+  std::size_t missed = 0;
+  for (int k = 0; k < rays_; ++k) {
+    const double th = (k + 0.5) * dtheta, ex = std::cos(th), ey = std::sin(th);
+    double best = std::numeric_limits<double>::infinity();
+    std::uint32_t hit = 0;
+    for (auto d : near) {
+      const double b = disks_.x[d] * ex + disks_.y[d] * ey;
+      const double c = disks_.x[d] * disks_.x[d] + disks_.y[d] * disks_.y[d] -
+                       disks_.radius_m[d] * disks_.radius_m[d];
+      const double disc = b * b - c;
+      if (disc < 0 || b <= 0) continue;
+      const double s = b - std::sqrt(disc);
+      if (s > 0 && s < best) {
+        best = s;
+        hit = d;
+      }
+    }
+    if (!std::isfinite(best)) {
+      ++missed;
+      continue;
+    }
+    ux[hit] += ex * borehole_radius_m_ * dtheta;
+    uy[hit] += ey * borehole_radius_m_ * dtheta;
+  }
+  if (missed > static_cast<std::size_t>(rays_ / 100))
+    throw InputError("modules.dem.loading.borehole_pressure: " + std::to_string(missed) + " of " +
+                     std::to_string(rays_) +
+                     " rays from the borehole centre meet no disk; is the borehole inside the "
+                     "specimen?");
+  for (std::uint32_t d = 0; d < disks_.size(); ++d)
+    if (ux[d] != 0.0 || uy[d] != 0.0) {
+      load_disk_.push_back(d);
+      load_ux_.push_back(ux[d]);
+      load_uy_.push_back(uy[d]);
+    }
+}
+
+std::uint8_t DemModule::contact_material(std::uint32_t a, std::uint32_t b) const {
+  for (const auto& j : joints_) {
+    const double sa = (disks_.x[a] - j.px) * j.dy - (disks_.y[a] - j.py) * j.dx;
+    const double sb = (disks_.x[b] - j.px) * j.dy - (disks_.y[b] - j.py) * j.dx;
+    if ((sa < 0) != (sb < 0)) return 1;
+  }
+  return 0;
+}
+
+void DemModule::remap_after_reorder(std::span<const std::uint32_t> new_to_old) {
+  std::vector<std::uint32_t> old_to_new(new_to_old.size());
+  for (std::uint32_t k = 0; k < new_to_old.size(); ++k) old_to_new[new_to_old[k]] = k;
+  for (auto& d : load_disk_) d = old_to_new[d];
+  for (auto& g : prescribed_)
+    for (auto& d : g.disks) d = old_to_new[d];
+  for (auto& d : prescribed_disks_) d = old_to_new[d];
+  std::sort(prescribed_disks_.begin(), prescribed_disks_.end());
+  // Loaded disks in index order, with their weights.
+  std::vector<std::size_t> o(load_disk_.size());
+  for (std::size_t k = 0; k < o.size(); ++k) o[k] = k;
+  std::sort(o.begin(), o.end(), [&](auto p, auto q) { return load_disk_[p] < load_disk_[q]; });
+  std::vector<std::uint32_t> ld;
+  std::vector<double> lx, ly;
+  for (auto k : o) {
+    ld.push_back(load_disk_[k]);
+    lx.push_back(load_ux_[k]);
+    ly.push_back(load_uy_[k]);
+  }
+  load_disk_.swap(ld);
+  load_ux_.swap(lx);
+  load_uy_.swap(ly);
+  // Contacts: renumber, keep i < j (flipping a pair flips the sign of its shear force), sort.
+  const std::size_t nc = contacts_.size();
+  for (std::size_t c = 0; c < nc; ++c) {
+    auto a = old_to_new[contacts_.i[c]], b = old_to_new[contacts_.j[c]];
+    if (a > b) {
+      std::swap(a, b);
+      // Shear force on j along t = (-ny, nx): swapping i and j reverses n and t, and the
+      // force on the new j is the opposite of that on the old j: fs is unchanged.
+    }
+    contacts_.i[c] = a;
+    contacts_.j[c] = b;
+  }
+  std::vector<std::uint32_t> order(nc);
+  for (std::uint32_t c = 0; c < nc; ++c) order[c] = c;
+  std::sort(order.begin(), order.end(), [&](auto p, auto q) {
+    return contacts_.i[p] != contacts_.i[q] ? contacts_.i[p] < contacts_.i[q]
+                                            : contacts_.j[p] < contacts_.j[q];
+  });
+  permute_store(contacts_, order);
+  ++scene_.disk_order_epoch;
+}
+
+void DemModule::rebuild_neighbours(bool reorder) {
+  const std::size_t n = disks_.size();
+  if (reorder) {
+    const double rmax = *std::max_element(disks_.radius_m.begin(), disks_.radius_m.end());
+    auto order = morton_order(disks_.x, disks_.y, 2 * rmax);
+    permute_store(disks_, order);
+    remap_after_reorder(order);
+  }
+  PairList cand = find_pairs(disks_.x, disks_.y, disks_.radius_m, skin_m_);
+  // Merge with the existing contacts (both sorted by (i, j)): state carries over, bonded
+  // contacts are kept even beyond the cutoff so that no bond is ever lost silently.
+  ContactStore merged;
+  const std::size_t old_n = contacts_.size();
+  merged.resize(0);
+  auto push_old = [&](std::size_t c) {
+    merged.i.push_back(contacts_.i[c]);
+    merged.j.push_back(contacts_.j[c]);
+    merged.fn.push_back(contacts_.fn[c]);
+    merged.fs.push_back(contacts_.fs[c]);
+    merged.un_ref_m.push_back(contacts_.un_ref_m[c]);
+    merged.flags.push_back(contacts_.flags[c]);
+    merged.material.push_back(contacts_.material[c]);
+  };
+  auto push_new = [&](std::uint32_t a, std::uint32_t b) {
+    merged.i.push_back(a);
+    merged.j.push_back(b);
+    merged.fn.push_back(0.0);
+    merged.fs.push_back(0.0);
+    merged.un_ref_m.push_back(0.0);
+    merged.flags.push_back(0);
+    merged.material.push_back(contact_material(a, b));
+  };
+  std::size_t p = 0, q = 0;
+  while (p < old_n || q < cand.size()) {
+    const bool take_old =
+        q == cand.size() ||
+        (p < old_n && (contacts_.i[p] < cand.i[q] ||
+                       (contacts_.i[p] == cand.i[q] && contacts_.j[p] <= cand.j[q])));
+    if (take_old) {
+      const bool same = q < cand.size() && contacts_.i[p] == cand.i[q] && contacts_.j[p] == cand.j[q];
+      if (same || (contacts_.flags[p] & (kBonded | kTouching))) push_old(p);
+      if (same) ++q;
+      ++p;
+    } else {
+      push_new(cand.i[q], cand.j[q]);
+      ++q;
+    }
+  }
+  const std::size_t m = merged.i.size();
+  merged.fx.assign(m, 0.0);
+  merged.fy.assign(m, 0.0);
+  merged.ti.assign(m, 0.0);
+  merged.tj.assign(m, 0.0);
+  merged.dissipated_j.assign(m, 0.0);
+  contacts_ = std::move(merged);
+  incidence_ = incidence(PairList{contacts_.i, contacts_.j}, n);
+  for (std::size_t e = 0; e < n; ++e)
+    for (auto k = incidence_.offset[e]; k < incidence_.offset[e + 1]; ++k) {
+      const auto c = incidence_.item[k];
+      incidence_.item[k] = (c << 1) | (contacts_.j[c] == e ? 1u : 0u);
+    }
+  x_ref_ = disks_.x;
+  y_ref_ = disks_.y;
+  block_broke_.assign((m + kContactBlock - 1) / kContactBlock, 0);
+  ++rebuilds_;
+}
+
+void DemModule::update_neighbours() {
+  const std::size_t n = disks_.size();
+  const double limit = 0.25 * skin_m_ * skin_m_;  // (skin/2)^2
+  const double moved = ordered_max(n, [&](std::size_t b, std::size_t e) {
+    double mx = 0;
+    for (std::size_t k = b; k < e; ++k) {
+      const double dx = disks_.x[k] - x_ref_[k], dy = disks_.y[k] - y_ref_[k];
+      mx = std::max(mx, dx * dx + dy * dy);
+    }
+    return mx;
+  });
+  if (moved > limit || !std::isfinite(moved))
+    rebuild_neighbours(reorder_every_ > 0 && rebuilds_ % reorder_every_ == 0);
+}
+
+void DemModule::contact_forces() {
+  const std::size_t nc = contacts_.size();
+  const double dt = dt_s_;
+  const auto* X = disks_.x.data();
+  const auto* Y = disks_.y.data();
+  const auto* VX = disks_.vx.data();
+  const auto* VY = disks_.vy.data();
+  const auto* W = disks_.omega.data();
+  const auto* R = disks_.radius_m.data();
+  const std::size_t blocks = block_broke_.size();
+  parallel_for(
+      blocks,
+      [&](std::size_t b0, std::size_t b1) {
+        for (std::size_t blk = b0; blk < b1; ++blk) {
+          std::uint8_t broke = 0;
+          const std::size_t end = std::min(nc, (blk + 1) * kContactBlock);
+          for (std::size_t c = blk * kContactBlock; c < end; ++c) {
+            const auto a = contacts_.i[c], b = contacts_.j[c];
+            const double dx = X[b] - X[a], dy = Y[b] - Y[a];
+            const double d = std::sqrt(dx * dx + dy * dy);
+            const double un = R[a] + R[b] - d;
+            ContactState s{contacts_.fn[c], contacts_.fs[c], contacts_.un_ref_m[c],
+                           contacts_.flags[c]};
+            if (un - s.un_ref_m <= 0.0 && !(s.flags & (kBonded | kTouching))) {
+              // The common case for candidates that are apart: nothing to do.
+              if (un <= 0.0) contacts_.un_ref_m[c] = 0.0;
+              contacts_.fx[c] = contacts_.fy[c] = contacts_.ti[c] = contacts_.tj[c] = 0.0;
+              contacts_.dissipated_j[c] = 0.0;
+              continue;
+            }
+            const double nx = dx / d, ny = dy / d;
+            // Relative velocity of j's contact point with respect to i's, along t = (-ny, nx).
+            const double vt = (VX[b] - VX[a]) * -ny + (VY[b] - VY[a]) * nx -
+                              (W[a] * R[a] + W[b] * R[b]);
+            const ContactGeometry g{nx, ny, un, vt * dt};
+            const ContactEvent ev = update_contact(materials_[contacts_.material[c]], g, s);
+            contacts_.fn[c] = s.fn_n;
+            contacts_.fs[c] = s.fs_n;
+            contacts_.un_ref_m[c] = s.un_ref_m;
+            contacts_.flags[c] = static_cast<std::uint8_t>(s.flags | ev.broke);
+            contacts_.dissipated_j[c] = ev.dissipated_j;
+            broke |= ev.broke;
+            // Force on j: Fn along n, Fs along t; torques -r*Fs on both disks.
+            contacts_.fx[c] = s.fn_n * nx - s.fs_n * ny;
+            contacts_.fy[c] = s.fn_n * ny + s.fs_n * nx;
+            contacts_.ti[c] = -R[a] * s.fs_n;
+            contacts_.tj[c] = -R[b] * s.fs_n;
+          }
+          block_broke_[blk] = broke;
+        }
+      },
+      4);
+}
+
+void DemModule::external_loads(double t_s) {
+  if (!has_pressure_) return;
+  const double p = pulse_.at(t_s);
+  for (std::size_t k = 0; k < load_disk_.size(); ++k) {
+    disks_.fx_ext[load_disk_[k]] = p * load_ux_[k];
+    disks_.fy_ext[load_disk_[k]] = p * load_uy_[k];
+  }
+}
+
+void DemModule::gather() {
+  const std::size_t n = disks_.size();
+  const auto* off = incidence_.offset.data();
+  const auto* item = incidence_.item.data();
+  const auto* FX = contacts_.fx.data();
+  const auto* FY = contacts_.fy.data();
+  const auto* TI = contacts_.ti.data();
+  const auto* TJ = contacts_.tj.data();
+  parallel_for(n, [&](std::size_t b, std::size_t e) {
+    for (std::size_t d = b; d < e; ++d) {
+      double fx = 0, fy = 0, t = 0;
+      for (auto k = off[d]; k < off[d + 1]; ++k) {
+        const auto c = item[k] >> 1;
+        if (item[k] & 1u) {
+          fx += FX[c];
+          fy += FY[c];
+          t += TJ[c];
+        } else {
+          fx -= FX[c];
+          fy -= FY[c];
+          t += TI[c];
+        }
+      }
+      disks_.fx[d] = fx;
+      disks_.fy[d] = fy;
+      disks_.torque[d] = t;
+    }
+  });
+}
+
+void DemModule::kick(double half_dt) {
+  const std::size_t n = disks_.size();
+  const double alpha = damping_;
+  parallel_for(n, [&](std::size_t b, std::size_t e) {
+    for (std::size_t d = b; d < e; ++d) {
+      if (disks_.prescribed[d]) continue;
+      double fx = disks_.fx[d] + disks_.fx_ext[d], fy = disks_.fy[d] + disks_.fy_ext[d];
+      double t = disks_.torque[d];
+      if (alpha > 0) {
+        // Local non-viscous damping (Cundall): a force -alpha*|F|*sign(v) per degree of freedom;
+        // its work (always negative) is booked as dissipated.
+        auto sgn = [](double v) { return v > 0 ? 1.0 : v < 0 ? -1.0 : 0.0; };
+        const double dfx = alpha * std::abs(fx) * sgn(disks_.vx[d]);
+        const double dfy = alpha * std::abs(fy) * sgn(disks_.vy[d]);
+        const double dt_ = alpha * std::abs(t) * sgn(disks_.omega[d]);
+        fx -= dfx;
+        fy -= dfy;
+        t -= dt_;
+        damping_scratch_[d] =
+            (dfx * disks_.vx[d] + dfy * disks_.vy[d] + dt_ * disks_.omega[d]) * half_dt;
+      }
+      const double im = half_dt / disks_.mass_kg[d];
+      disks_.vx[d] += fx * im;
+      disks_.vy[d] += fy * im;
+      disks_.omega[d] += t * half_dt / disks_.inertia_kg_m2[d];
+    }
+  });
+  if (alpha > 0)
+    dissipated_j_ += ordered_sum(n, [&](std::size_t b, std::size_t e) {
+      double s = 0;
+      for (std::size_t d = b; d < e; ++d) s += damping_scratch_[d];
+      return s;
+    });
+}
+
+void DemModule::predict() {
+  kick(0.5 * dt_s_);
+  const std::size_t n = disks_.size();
+  const double dt = dt_s_;
+  parallel_for(n, [&](std::size_t b, std::size_t e) {
+    for (std::size_t d = b; d < e; ++d) {
+      disks_.x[d] += disks_.vx[d] * dt;
+      disks_.y[d] += disks_.vy[d] * dt;
+      disks_.theta[d] += disks_.omega[d] * dt;
+    }
+  });
+}
+
+void DemModule::finish_step(double /*t_end_s*/) {
+  kick(0.5 * dt_s_);
+  // Work of the loads, trapezoidal in time with synchronous velocities.
+  double power = 0.0;
+  for (std::size_t k = 0; k < load_disk_.size(); ++k) {
+    const auto d = load_disk_[k];
+    power += disks_.fx_ext[d] * disks_.vx[d] + disks_.fy_ext[d] * disks_.vy[d];
+  }
+  // A prescribed disk is held by whatever force cancels the others: its power is -F.v.
+  for (auto d : prescribed_disks_)
+    power -= (disks_.fx[d] + disks_.fx_ext[d]) * disks_.vx[d] +
+             (disks_.fy[d] + disks_.fy_ext[d]) * disks_.vy[d] + disks_.torque[d] * disks_.omega[d];
+  external_work_j_ += 0.5 * dt_s_ * (load_power_w_ + power);
+  load_power_w_ = power;
+}
+
+void DemModule::collect_cracks(double t_s) {
+  for (std::size_t blk = 0; blk < block_broke_.size(); ++blk) {
+    if (!block_broke_[blk]) continue;
+    const std::size_t end = std::min(contacts_.size(), (blk + 1) * kContactBlock);
+    for (std::size_t c = blk * kContactBlock; c < end; ++c) {
+      const std::uint8_t f = contacts_.flags[c];
+      if (!(f & (kBrokeTensile | kBrokeShear))) continue;
+      contacts_.flags[c] = static_cast<std::uint8_t>(f & ~(kBrokeTensile | kBrokeShear));
+      const auto a = contacts_.i[c], b = contacts_.j[c];
+      const double dx = disks_.x[b] - disks_.x[a], dy = disks_.y[b] - disks_.y[a];
+      const double d = std::hypot(dx, dy);
+      const double nx = dx / d, ny = dy / d;
+      const double un = disks_.radius_m[a] + disks_.radius_m[b] - d;
+      const double lever = disks_.radius_m[a] - 0.5 * un;
+      pending_.t.push_back(t_s);
+      pending_.x.push_back(disks_.x[a] + lever * nx);
+      pending_.y.push_back(disks_.y[a] + lever * ny);
+      pending_.angle.push_back(std::atan2(nx, -ny));  // along t: perpendicular to the centre line
+      pending_.length.push_back(2.0 * std::min(disks_.radius_m[a], disks_.radius_m[b]));
+      const bool tensile = f & kBrokeTensile;
+      pending_.type.push_back(tensile ? 1.0 : 2.0);
+      pending_.id_i.push_back(disks_.id[a]);
+      pending_.id_j.push_back(disks_.id[b]);
+      (tensile ? tensile_cracks_ : shear_cracks_)++;
+    }
+    block_broke_[blk] = 0;
+  }
+  // Energy dissipated this step (friction slip and failing bonds), summed in fixed order.
+  const std::size_t nc = contacts_.size();
+  dissipated_j_ += ordered_sum(nc, [&](std::size_t b, std::size_t e) {
+    double s = 0;
+    for (std::size_t c = b; c < e; ++c) s += contacts_.dissipated_j[c];
+    return s;
+  });
+}
+
+void DemModule::check_health(double t_s) {
+  const std::size_t n = disks_.size();
+  const double worst = ordered_max(n, [&](std::size_t b, std::size_t e) {
+    double m = 0;
+    for (std::size_t d = b; d < e; ++d) {
+      const double v2 = disks_.vx[d] * disks_.vx[d] + disks_.vy[d] * disks_.vy[d];
+      if (!std::isfinite(v2) || !std::isfinite(disks_.x[d]) || !std::isfinite(disks_.y[d]))
+        return std::numeric_limits<double>::infinity();
+      m = std::max(m, v2);
+    }
+    return m;
+  });
+  constexpr double kSpeedLimit = 1e5;  // m/s: far beyond any physical disk speed here
+  if (worst > kSpeedLimit * kSpeedLimit) {
+    std::size_t bad = 0;
+    for (std::size_t d = 0; d < n; ++d) {
+      const double v2 = disks_.vx[d] * disks_.vx[d] + disks_.vy[d] * disks_.vy[d];
+      if (!(v2 <= kSpeedLimit * kSpeedLimit)) {
+        bad = d;
+        break;
+      }
+    }
+    std::ostringstream os;
+    os.precision(4);
+    os << "dem: disk " << disks_.id[bad] << " at (" << disks_.x[bad] << ", " << disks_.y[bad]
+       << ") m has speed " << std::hypot(disks_.vx[bad], disks_.vy[bad]) << " m/s at t = " << t_s
+       << " s: the integration is unstable; lower time.dt_s or use \"auto\"";
+    throw NumericalStop(os.str());
+  }
+}
+
+void DemModule::attach(StepGraph& g) {
+  g.add(Stage::kPredict, "dem.predict", {"disks.force", "disks.velocity"},
+        {"disks.position", "disks.velocity"}, [this](const StepContext&) { predict(); });
+  g.add(Stage::kGrid, "dem.neighbours", {"disks.position"}, {"contacts.pairs", "disks.order"},
+        [this](const StepContext&) { update_neighbours(); });
+  g.add(Stage::kForces, "dem.contact_forces",
+        {"disks.position", "disks.velocity", "contacts.pairs"}, {"contacts.forces"},
+        [this](const StepContext&) { contact_forces(); });
+  g.add(Stage::kForces, "dem.loads", {}, {"disks.external_force"},
+        [this](const StepContext& c) { external_loads(c.t_s + dt_s_); });
+  g.add(Stage::kGather, "dem.gather", {"contacts.forces"}, {"disks.force"},
+        [this](const StepContext&) { gather(); });
+  g.add(Stage::kIntegrate, "dem.kick", {"disks.force", "disks.external_force"},
+        {"disks.velocity"}, [this](const StepContext& c) { finish_step(c.t_s + dt_s_); });
+  g.add(Stage::kDiagnostics, "dem.cracks_health", {"contacts.forces", "disks.velocity"},
+        {"dem.crack_log"}, [this](const StepContext& c) {
+          collect_cracks(c.t_s + dt_s_);
+          if (c.step % 32 == 0) check_health(c.t_s + dt_s_);
+        });
+}
+
+void DemModule::declare_output(ResultFile& out) {
+  for (const char* name : {"tensile_cracks", "shear_cracks", "bonded_contacts"})
+    out.add_series_column(std::string("dem.") + name, "1");
+  for (const char* name : {"kinetic_energy_j", "strain_energy_j", "dissipated_energy_j",
+                           "external_work_j"})
+    out.add_series_column(std::string("dem.") + name, "J/m");
+  out.add_series_column("dem.energy_error", "1");
+  crack_log_ = out.add_log("cracks");
+  for (const auto& [n, u] : std::vector<std::pair<std::string, std::string>>{
+           {"time_s", "s"},
+           {"x_m", "m"},
+           {"y_m", "m"},
+           {"angle_rad", "rad"},
+           {"length_m", "m"},
+           {"type", "1 tensile, 2 shear"},
+           {"disk_i", "id"},
+           {"disk_j", "id"}})
+    out.add_log_column(crack_log_, n, u);
+  frame_set_ = out.add_frame_set("disks", disks_.size());
+  for (const auto& [n, u] : std::vector<std::pair<std::string, std::string>>{{"x_m", "m"},
+                                                                             {"y_m", "m"},
+                                                                             {"vx_m_per_s", "m/s"},
+                                                                             {"vy_m_per_s", "m/s"},
+                                                                             {"radius_m", "m"},
+                                                                             {"omega_rad_per_s", "rad/s"},
+                                                                             {"broken_bonds", "1"}})
+    out.add_frame_field(frame_set_, n, u);
+  out.set_frame_geometry(frame_set_, "x_m", "y_m");
+  std::vector<double> ids(disks_.size()), r(disks_.size());
+  for (std::size_t d = 0; d < disks_.size(); ++d) {
+    ids[disks_.id[d]] = disks_.id[d];
+    r[disks_.id[d]] = disks_.radius_m[d];
+  }
+  out.write_static("disk_radius_m", r, "m");
+}
+
+void DemModule::sample_series(std::vector<double>& row) {
+  row.push_back(static_cast<double>(tensile_cracks_));
+  row.push_back(static_cast<double>(shear_cracks_));
+  row.push_back(static_cast<double>(bonded_contacts()));
+  row.push_back(kinetic_energy());
+  row.push_back(strain_energy());
+  row.push_back(dissipated_j_);
+  row.push_back(external_work_j_);
+  row.push_back(energy_error());
+}
+
+void DemModule::write_frame(ResultFile& out, double t_s) {
+  const std::size_t n = disks_.size();
+  frame_buffer_.assign(7 * n, 0.0);
+  double* f = frame_buffer_.data();
+  for (std::size_t d = 0; d < n; ++d) {
+    const auto id = disks_.id[d];
+    f[id] = disks_.x[d];
+    f[n + id] = disks_.y[d];
+    f[2 * n + id] = disks_.vx[d];
+    f[3 * n + id] = disks_.vy[d];
+    f[4 * n + id] = disks_.radius_m[d];
+    f[5 * n + id] = disks_.omega[d];
+  }
+  for (std::size_t c = 0; c < contacts_.size(); ++c)
+    if ((contacts_.flags[c] & kWasBonded) && !(contacts_.flags[c] & kBonded)) {
+      f[6 * n + disks_.id[contacts_.i[c]]] += 1;
+      f[6 * n + disks_.id[contacts_.j[c]]] += 1;
+    }
+  std::vector<std::span<const double>> fields;
+  for (int k = 0; k < 7; ++k) fields.emplace_back(f + k * n, n);
+  out.append_frame(frame_set_, t_s, fields);
+}
+
+void DemModule::write_events(ResultFile& out) {
+  if (pending_.t.empty()) return;
+  out.append_log(crack_log_, {pending_.t, pending_.x, pending_.y, pending_.angle, pending_.length,
+                              pending_.type, pending_.id_i, pending_.id_j});
+  pending_.clear();
+}
+
+double DemModule::kinetic_energy() const {
+  return ordered_sum(disks_.size(), [&](std::size_t b, std::size_t e) {
+    double s = 0;
+    for (std::size_t d = b; d < e; ++d)
+      s += 0.5 * disks_.mass_kg[d] * (disks_.vx[d] * disks_.vx[d] + disks_.vy[d] * disks_.vy[d]) +
+           0.5 * disks_.inertia_kg_m2[d] * disks_.omega[d] * disks_.omega[d];
+    return s;
+  });
+}
+
+double DemModule::strain_energy() const {
+  return ordered_sum(contacts_.size(), [&](std::size_t b, std::size_t e) {
+    double s = 0;
+    for (std::size_t c = b; c < e; ++c)
+      if (contacts_.flags[c] & kTouching)
+        s += contact_energy(materials_[contacts_.material[c]], contacts_.fn[c], contacts_.fs[c]);
+    return s;
+  });
+}
+
+double DemModule::energy_error() const {
+  const double total = kinetic_energy() + strain_energy() + dissipated_j_;
+  const double scale = std::max({initial_energy_j_, external_work_j_, 1e-300});
+  return (total - initial_energy_j_ - external_work_j_) / scale;
+}
+
+std::size_t DemModule::bonded_contacts() const {
+  std::size_t n = 0;
+  for (auto f : contacts_.flags) n += (f & kBonded) ? 1 : 0;
+  return n;
+}
+
+double DemModule::mean_contact_stress_pa() const {
+  // sigma = (1/A) sum_c f_c (x) l_c; the mean stress is half its trace (2D).
+  double tr = 0;
+  for (std::size_t c = 0; c < contacts_.size(); ++c) {
+    if (!(contacts_.flags[c] & kTouching)) continue;
+    const auto a = contacts_.i[c], b = contacts_.j[c];
+    const double lx = disks_.x[b] - disks_.x[a], ly = disks_.y[b] - disks_.y[a];
+    tr += contacts_.fx[c] * lx + contacts_.fy[c] * ly;
+  }
+  const double area = shape_.kind == SpecimenShape::Kind::kDisc || shape_.width_m > 0
+                          ? specimen_area(shape_)
+                          : 1.0;
+  return 0.5 * tr / area;
+}
+
+void DemModule::hash_state(StateHasher& h) const {
+  const std::size_t n = disks_.size();
+  std::vector<double> buf(n);
+  auto add_field = [&](const std::vector<double>& v) {
+    for (std::size_t d = 0; d < n; ++d) buf[disks_.id[d]] = v[d];
+    h.add(buf);
+  };
+  for (const auto* v : {&disks_.x, &disks_.y, &disks_.vx, &disks_.vy, &disks_.theta,
+                        &disks_.omega})
+    add_field(*v);
+  h.add(contacts_.fn);
+  h.add(contacts_.fs);
+  h.add(contacts_.flags);
+  h.add_value(tensile_cracks_);
+  h.add_value(shear_cracks_);
+}
+
+void DemModule::summarize(nlohmann::json& out) const {
+  out["disks"] = disks_.size();
+  out["contacts"] = contacts_.size();
+  out["bonded_contacts"] = bonded_contacts();
+  out["tensile_cracks"] = tensile_cracks_;
+  out["shear_cracks"] = shear_cracks_;
+  out["kinetic_energy_j"] = kinetic_energy();
+  out["strain_energy_j"] = strain_energy();
+  out["dissipated_energy_j"] = dissipated_j_;
+  out["external_work_j"] = external_work_j_;
+  out["energy_balance_error"] = energy_error();
+  out["neighbour_rebuilds"] = rebuilds_;
+}
+
+nlohmann::json DemModule::describe() const {
+  nlohmann::json j;
+  j["disks"] = disks_.size();
+  j["candidate_contacts"] = contacts_.size();
+  j["bonded_contacts"] = bonded_contacts();
+  j["coordination_number"] = disks_.size() ? 2.0 * bonded_contacts() / disks_.size() : 0.0;
+  j["solid_fraction"] = packing_stats_.solid_fraction;
+  j["max_overlap_m"] = packing_stats_.max_overlap_m;
+  j["packing_seconds"] = packing_stats_.seconds;
+  j["packing_from_cache"] = packing_stats_.from_cache;
+  j["residual_mean_stress_pa"] = mean_contact_stress_pa();
+  j["critical_dt_s"] = critical_dt_s_;
+  j["safety_factor"] = safety_factor_;
+  j["neighbour_skin_m"] = skin_m_;
+  j["loaded_disks"] = load_disk_.size();
+  j["prescribed_disks"] = prescribed_disks_.size();
+  return j;
+}
+
+std::unique_ptr<Module> make_dem_module(const CaseNode& node, Scene& scene) {
+  return std::make_unique<DemModule>(node, scene);
+}
+
+}  // namespace rb::dem

@@ -1,0 +1,136 @@
+#pragma once
+// The bonded-disk rock (Lanari & Fakhimi 2015, §2.1): disks with translation and rotation,
+// the contact bond law of contact_law.hpp on every candidate pair of a Verlet neighbour list,
+// cracks logged where bonds fail, and prescribed loads. Stepped with velocity Verlet
+// (kick-drift-kick), symplectic for the elastic part so that energy is conserved to O(dt^2).
+#include <memory>
+#include <vector>
+
+#include "engine/grid.hpp"
+#include "engine/module.hpp"
+#include "modules/dem/contact_law.hpp"
+#include "modules/dem/loading.hpp"
+#include "modules/dem/packing.hpp"
+
+namespace rb::dem {
+
+/// A straight joint: contacts whose centre line crosses it take the joint material.
+struct Joint {
+  double px, py;  // a point on the joint, m
+  double dx, dy;  // unit direction
+};
+
+struct VelocityGroup {
+  Region region;
+  bool radial = false;
+  double vx = 0, vy = 0, v_radial = 0;
+  std::vector<std::uint32_t> disks;  // current indices
+};
+
+class DemModule final : public Module {
+ public:
+  DemModule(const CaseNode& node, Scene& scene);
+
+  std::string_view name() const override { return "dem"; }
+  double critical_dt_s() const override { return critical_dt_s_; }
+  void set_dt_s(double dt_s) override { dt_s_ = dt_s; }
+  double dt_s() const override { return dt_s_; }
+  void attach(StepGraph& graph) override;
+  void declare_output(ResultFile& out) override;
+  void sample_series(std::vector<double>& row) override;
+  void write_frame(ResultFile& out, double t_s) override;
+  void write_events(ResultFile& out) override;
+  void hash_state(StateHasher& h) const override;
+  void summarize(nlohmann::json& out) const override;
+  double entities() const override { return static_cast<double>(disks_.size()); }
+  nlohmann::json describe() const override;
+
+  // ---- the stages, public so tests and benchmarks can time and drive them one by one ----
+  void predict();                 // first half kick, drift
+  void update_neighbours();       // rebuild the candidate list when the skin is used up
+  void contact_forces();          // the law on every candidate pair
+  void external_loads(double t_s);  // borehole pressure into fx_ext / fy_ext
+  void gather();                  // per-disk sums in fixed order
+  void finish_step(double t_end_s);  // second half kick, work of loads
+  void collect_cracks(double t_s);
+  void check_health(double t_s);
+  /// Rebuilds the candidate list now (and optionally reorders disks along a Morton curve).
+  void rebuild_neighbours(bool reorder);
+
+  // ---- diagnostics ----
+  double kinetic_energy() const;
+  double strain_energy() const;
+  double dissipated_energy() const { return dissipated_j_; }
+  double external_work() const { return external_work_j_; }
+  /// (kinetic + strain + dissipated - external work - initial) / max(initial, external work).
+  double energy_error() const;
+  std::size_t tensile_cracks() const { return tensile_cracks_; }
+  std::size_t shear_cracks() const { return shear_cracks_; }
+  std::size_t bonded_contacts() const;
+  std::size_t neighbour_rebuilds() const { return rebuilds_; }
+  const PackingStats& packing_stats() const { return packing_stats_; }
+  /// Mean stress of the contact forces over the specimen area, Pa (compression > 0).
+  double mean_contact_stress_pa() const;
+  const std::vector<ContactMaterial>& materials() const { return materials_; }
+
+ private:
+  void build_specimen(const CaseNode& node);
+  void read_loading(const CaseNode& node);
+  void setup_borehole_rays();
+  void remap_after_reorder(std::span<const std::uint32_t> new_to_old);
+  std::uint8_t contact_material(std::uint32_t a, std::uint32_t b) const;
+  void kick(double half_dt);
+
+  Scene& scene_;
+  DiskStore& disks_;
+  ContactStore& contacts_;
+  std::vector<ContactMaterial> materials_;  // [0] rock, [1] joint
+  std::vector<Joint> joints_;
+  double density_kg_per_m3_ = 2661.0;
+  double damping_ = 0.0;
+  double skin_m_ = 0.0;
+  double bond_gap_tolerance_m_ = 0.0;
+  double safety_factor_ = 0.25;
+  int reorder_every_ = 32;
+  double critical_dt_s_ = 0.0;
+  double dt_s_ = 0.0;
+  SpecimenShape shape_;
+  PackingStats packing_stats_;
+
+  // Neighbour list state.
+  Csr incidence_;             // per disk: contact index << 1 | (1 if the disk is j)
+  std::vector<double> x_ref_, y_ref_;  // positions at the last rebuild
+  std::size_t rebuilds_ = 0;
+  std::vector<std::uint8_t> block_broke_;  // per block of contacts: a bond failed this step
+  static constexpr std::size_t kContactBlock = 1024;
+
+  // Loads.
+  bool has_pressure_ = false;
+  PressurePulse pulse_;
+  double borehole_radius_m_ = 0.0;
+  int rays_ = 2048;
+  std::vector<std::uint32_t> load_disk_;      // disks hit by rays (current indices)
+  std::vector<double> load_ux_, load_uy_;     // sum of ray directions * R*dtheta per disk, m
+  std::vector<VelocityGroup> prescribed_;
+  std::vector<std::uint32_t> prescribed_disks_;  // all prescribed, sorted
+
+  // Energy bookkeeping (J per metre of thickness).
+  double dissipated_j_ = 0.0, external_work_j_ = 0.0, load_power_w_ = 0.0;
+  double initial_energy_j_ = 0.0;
+  std::vector<double> damping_scratch_;  // per-disk damping work of the current half kick
+
+  // Cracks.
+  std::size_t tensile_cracks_ = 0, shear_cracks_ = 0;
+  int crack_log_ = -1, frame_set_ = -1;
+  struct PendingCracks {
+    std::vector<double> t, x, y, angle, length, type, id_i, id_j;
+    void clear() {
+      for (auto* v : {&t, &x, &y, &angle, &length, &type, &id_i, &id_j}) v->clear();
+    }
+  } pending_;
+  std::vector<double> frame_buffer_;
+};
+
+std::unique_ptr<Module> make_dem_module(const CaseNode& node, Scene& scene);
+
+}  // namespace rb::dem

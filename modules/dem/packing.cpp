@@ -1,0 +1,364 @@
+#include "modules/dem/packing.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <numbers>
+#include <queue>
+#include <random>
+#include <sstream>
+#include <stdexcept>
+
+#include <hdf5.h>
+
+#include "engine/grid.hpp"
+#include "engine/soa.hpp"
+
+namespace rb::dem {
+namespace {
+
+constexpr int kAlgorithmVersion = 1;  // bump when the generator changes its output
+
+// Uniform radii from a standardised engine (mt19937_64's output sequence is fixed by the C++
+// standard; the distributions of the library are not), so packings are the same everywhere.
+class RadiusSource {
+ public:
+  RadiusSource(std::uint64_t seed, double lo, double hi) : gen_(seed), lo_(lo), hi_(hi) {}
+  double next() {
+    const double u = static_cast<double>(gen_() >> 11) * 0x1.0p-53;
+    return lo_ + (hi_ - lo_) * u;
+  }
+
+ private:
+  std::mt19937_64 gen_;
+  double lo_, hi_;
+};
+
+// Spatial hash of placed disks for overlap queries.
+class PlacedGrid {
+ public:
+  PlacedGrid(double extent, double cell) : cell_(cell), x0_(-extent) {
+    n_ = static_cast<std::int64_t>(2 * extent / cell) + 1;
+    head_.assign(static_cast<std::size_t>(n_ * n_), -1);
+  }
+  void insert(std::int32_t k, double x, double y) {
+    const auto c = index(x, y);
+    if (c < 0) return;
+    if (next_.size() <= static_cast<std::size_t>(k)) next_.resize(k + 1, -1);
+    next_[k] = head_[c];
+    head_[c] = k;
+  }
+  template <class F>
+  void near(double x, double y, F&& f) const {
+    const std::int64_t cx = cx_of(x), cy = cx_of(y);
+    for (std::int64_t gy = std::max<std::int64_t>(cy - 1, 0); gy <= std::min(cy + 1, n_ - 1); ++gy)
+      for (std::int64_t gx = std::max<std::int64_t>(cx - 1, 0); gx <= std::min(cx + 1, n_ - 1);
+           ++gx)
+        for (std::int32_t k = head_[gx + n_ * gy]; k >= 0; k = next_[k]) f(k);
+  }
+
+ private:
+  std::int64_t cx_of(double v) const { return static_cast<std::int64_t>((v - x0_) / cell_); }
+  std::int64_t index(double x, double y) const {
+    const auto cx = cx_of(x), cy = cx_of(y);
+    if (cx < 0 || cy < 0 || cx >= n_ || cy >= n_) return -1;
+    return cx + n_ * cy;
+  }
+  double cell_, x0_;
+  std::int64_t n_;
+  std::vector<std::int32_t> head_, next_;
+};
+
+double extent_of(const SpecimenShape& s) {
+  if (s.kind == SpecimenShape::Kind::kDisc) return 0.5 * s.diameter_m;
+  return 0.5 * std::hypot(s.width_m, s.height_m);
+}
+
+bool inside(const SpecimenShape& s, double x, double y, double r) {
+  if (s.kind == SpecimenShape::Kind::kDisc) {
+    const double d = std::hypot(x, y);
+    return d + r <= 0.5 * s.diameter_m && d - r >= 0.5 * s.borehole_diameter_m;
+  }
+  return std::abs(x) + r <= 0.5 * s.width_m && std::abs(y) + r <= 0.5 * s.height_m;
+}
+
+}  // namespace
+
+double specimen_area(const SpecimenShape& s) {
+  if (s.kind == SpecimenShape::Kind::kDisc)
+    return 0.25 * std::numbers::pi *
+           (s.diameter_m * s.diameter_m - s.borehole_diameter_m * s.borehole_diameter_m);
+  return s.width_m * s.height_m;
+}
+
+Packing generate_packing(const PackingParams& p) {
+  const double extent = extent_of(p.shape) + 2 * p.radius_max_m;
+  RadiusSource radii(p.seed, p.radius_min_m, p.radius_max_m);
+  std::vector<double> px, py, pr;
+  std::vector<std::int32_t> nxt, prv;
+  std::vector<std::uint8_t> in_front;
+  std::vector<std::uint8_t> failures;
+  PlacedGrid grid(extent + 4 * p.radius_max_m, 2 * p.radius_max_m);
+  auto add = [&](double x, double y, double r) {
+    const auto k = static_cast<std::int32_t>(px.size());
+    px.push_back(x);
+    py.push_back(y);
+    pr.push_back(r);
+    nxt.push_back(-1);
+    prv.push_back(-1);
+    in_front.push_back(1);
+    failures.push_back(0);
+    grid.insert(k, x, y);
+    return k;
+  };
+
+  // Three mutually tangent disks, counter-clockwise: the outside of the front lies to the
+  // right of each step prev -> next.
+  {
+    const double r0 = radii.next(), r1 = radii.next(), r2 = radii.next();
+    const double d01 = r0 + r1, d02 = r0 + r2, d12 = r1 + r2;
+    const double a = (d02 * d02 - d12 * d12 + d01 * d01) / (2 * d01);
+    const double h = std::sqrt(std::max(d02 * d02 - a * a, 0.0));
+    add(0.0, 0.0, r0);
+    add(d01, 0.0, r1);
+    add(a, h, r2);
+    // Centre the seed triangle on the origin.
+    const double cx = (d01 + a) / 3, cy = h / 3;
+    for (int k = 0; k < 3; ++k) {
+      px[k] -= cx;
+      py[k] -= cy;
+    }
+    grid = PlacedGrid(extent + 4 * p.radius_max_m, 2 * p.radius_max_m);
+    for (int k = 0; k < 3; ++k) grid.insert(k, px[k], py[k]);
+    nxt = {1, 2, 0};
+    prv = {2, 0, 1};
+  }
+
+  using Entry = std::pair<double, std::int32_t>;
+  std::priority_queue<Entry, std::vector<Entry>, std::greater<>> front_queue;
+  for (std::int32_t k = 0; k < 3; ++k) front_queue.push({std::hypot(px[k], py[k]), k});
+
+  auto unlink_between = [&](std::int32_t a, std::int32_t c) {
+    // Removes the disks strictly between a and c (forwards) from the front.
+    for (std::int32_t k = nxt[a]; k != c; k = nxt[k]) in_front[k] = 0;
+    nxt[a] = c;
+    prv[c] = a;
+  };
+  constexpr int kWalk = 256;
+  const double tol = 1e-12 * p.radius_min_m;
+  double r = radii.next();
+  std::vector<std::int32_t> hits;
+  while (!front_queue.empty()) {
+    const auto [dist, a] = front_queue.top();
+    if (!in_front[a]) {
+      front_queue.pop();
+      continue;
+    }
+    if (dist > extent) break;  // the whole front lies outside the region to fill
+    const std::int32_t b = nxt[a];
+    const double dx = px[b] - px[a], dy = py[b] - py[a];
+    const double d = std::hypot(dx, dy);
+    const double ra = pr[a] + r, rb = pr[b] + r;
+    const double along = (ra * ra - rb * rb + d * d) / (2 * d);
+    const double h2 = ra * ra - along * along;
+    if (!(h2 > 0) || d > ra + rb) {
+      // The gap a-b is too wide for this disk: close the front over it.
+      if (++failures[a] > 4) {
+        in_front[a] = 0;
+        nxt[prv[a]] = b;
+        prv[b] = prv[a];
+        front_queue.pop();
+      }
+      r = radii.next();
+      continue;
+    }
+    const double ex = dx / d, ey = dy / d, h = std::sqrt(h2);
+    const double cx = px[a] + along * ex + h * ey, cy = py[a] + along * ey - h * ex;
+    // The overlapping front disk closest along the front decides how the front is cut.
+    hits.clear();
+    bool interior_hit = false;
+    grid.near(cx, cy, [&](std::int32_t k) {
+      if (k == a || k == b) return;
+      const double ox = px[k] - cx, oy = py[k] - cy, rr = pr[k] + r - tol;
+      if (ox * ox + oy * oy < rr * rr) {
+        if (in_front[k])
+          hits.push_back(k);
+        else
+          interior_hit = true;
+      }
+    });
+    if (hits.empty() && !interior_hit) {
+      const std::int32_t n = add(cx, cy, r);
+      nxt[a] = n;
+      prv[n] = a;
+      nxt[n] = b;
+      prv[b] = n;
+      front_queue.push({std::hypot(cx, cy), n});
+      r = radii.next();
+      continue;
+    }
+    auto is_hit = [&](std::int32_t k) {
+      return std::find(hits.begin(), hits.end(), k) != hits.end();
+    };
+    int fwd = -1, bwd = -1;
+    std::int32_t fwd_k = -1, bwd_k = -1;
+    {
+      std::int32_t k = nxt[b];
+      for (int s = 0; s < kWalk && k != a && !hits.empty(); ++s, k = nxt[k])
+        if (is_hit(k)) {
+          fwd = s;
+          fwd_k = k;
+          break;
+        }
+      k = prv[a];
+      for (int s = 0; s < kWalk && k != b && !hits.empty(); ++s, k = prv[k])
+        if (is_hit(k)) {
+          bwd = s;
+          bwd_k = k;
+          break;
+        }
+    }
+    if (fwd >= 0 && (bwd < 0 || fwd <= bwd)) {
+      unlink_between(a, fwd_k);  // next try: tangent to a and the hit disk
+    } else if (bwd >= 0) {
+      unlink_between(bwd_k, b);  // next try: tangent to the hit disk and b (a leaves the front)
+    } else {
+      // Only interior disks (or front disks far along it) overlap: a defect of the front near
+      // a. Try other radii a few times, then close the front over a.
+      if (++failures[a] > 4) {
+        in_front[a] = 0;
+        nxt[prv[a]] = b;
+        prv[b] = prv[a];
+        front_queue.pop();
+      }
+      r = radii.next();
+    }
+  }
+
+  Packing out;
+  for (std::size_t k = 0; k < px.size(); ++k)
+    if (inside(p.shape, px[k], py[k], pr[k])) {
+      out.x.push_back(px[k]);
+      out.y.push_back(py[k]);
+      out.r.push_back(pr[k]);
+    }
+  return out;
+}
+
+PackingStats packing_stats(const Packing& pk, const SpecimenShape& s) {
+  PackingStats st;
+  st.disks = pk.size();
+  double area = 0, rsum = 0;
+  for (double r : pk.r) {
+    area += std::numbers::pi * r * r;
+    rsum += r;
+  }
+  st.solid_fraction = area / specimen_area(s);
+  st.mean_radius_m = pk.size() ? rsum / pk.size() : 0.0;
+  const PairList pairs = find_pairs(pk.x, pk.y, pk.r, 0.0);
+  for (std::size_t k = 0; k < pairs.size(); ++k) {
+    const auto a = pairs.i[k], b = pairs.j[k];
+    const double ov = pk.r[a] + pk.r[b] - std::hypot(pk.x[b] - pk.x[a], pk.y[b] - pk.y[a]);
+    st.max_overlap_m = std::max(st.max_overlap_m, ov);
+  }
+  return st;
+}
+
+std::filesystem::path default_cache_dir() {
+  if (const char* c = std::getenv("ROCKBLAST_CACHE"); c && *c) return c;
+  if (const char* c = std::getenv("XDG_CACHE_HOME"); c && *c)
+    return std::filesystem::path(c) / "rockblast";
+  if (const char* c = std::getenv("HOME"); c && *c)
+    return std::filesystem::path(c) / ".cache" / "rockblast";
+  return std::filesystem::temp_directory_path() / "rockblast-cache";
+}
+
+namespace {
+
+std::string cache_key(const PackingParams& p) {
+  StateHasher h;
+  h.add_value(kAlgorithmVersion);
+  h.add_value(static_cast<int>(p.shape.kind));
+  h.add_value(p.shape.diameter_m);
+  h.add_value(p.shape.borehole_diameter_m);
+  h.add_value(p.shape.width_m);
+  h.add_value(p.shape.height_m);
+  h.add_value(p.radius_min_m);
+  h.add_value(p.radius_max_m);
+  h.add_value(p.seed);
+  std::ostringstream os;
+  os << "packing-" << std::hex << h.value() << ".h5";
+  return os.str();
+}
+
+bool read_cache(const std::filesystem::path& file, Packing& pk) {
+  if (!std::filesystem::exists(file)) return false;
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  hid_t f = H5Fopen(file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  if (f < 0) return false;
+  bool ok = true;
+  auto read = [&](const char* name, std::vector<double>& v) {
+    hid_t d = H5Dopen2(f, name, H5P_DEFAULT);
+    if (d < 0) {
+      ok = false;
+      return;
+    }
+    hid_t s = H5Dget_space(d);
+    hsize_t n = 0;
+    H5Sget_simple_extent_dims(s, &n, nullptr);
+    v.resize(n);
+    if (n && H5Dread(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()) < 0) ok = false;
+    H5Sclose(s);
+    H5Dclose(d);
+  };
+  read("x_m", pk.x);
+  read("y_m", pk.y);
+  read("radius_m", pk.r);
+  H5Fclose(f);
+  return ok && pk.x.size() == pk.y.size() && pk.x.size() == pk.r.size() && !pk.x.empty();
+}
+
+void write_cache(const std::filesystem::path& file, const Packing& pk) {
+  std::error_code ec;
+  std::filesystem::create_directories(file.parent_path(), ec);
+  auto tmp = file;
+  tmp += ".tmp";
+  hid_t f = H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+  if (f < 0) return;  // an unwritable cache only costs time
+  auto write = [&](const char* name, const std::vector<double>& v) {
+    hsize_t n = v.size();
+    hid_t s = H5Screate_simple(1, &n, nullptr);
+    hid_t d = H5Dcreate2(f, name, H5T_NATIVE_DOUBLE, s, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    H5Dwrite(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data());
+    H5Dclose(d);
+    H5Sclose(s);
+  };
+  write("x_m", pk.x);
+  write("y_m", pk.y);
+  write("radius_m", pk.r);
+  H5Fclose(f);
+  std::filesystem::rename(tmp, file, ec);
+}
+
+}  // namespace
+
+Packing cached_packing(const PackingParams& p, const std::filesystem::path& dir,
+                       PackingStats& stats) {
+  const auto file = dir / cache_key(p);
+  Packing pk;
+  if (read_cache(file, pk)) {
+    stats = packing_stats(pk, p.shape);
+    stats.from_cache = true;
+    return pk;
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  pk = generate_packing(p);
+  const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  write_cache(file, pk);
+  stats = packing_stats(pk, p.shape);
+  stats.seconds = secs;
+  return pk;
+}
+
+}  // namespace rb::dem

@@ -1,0 +1,14 @@
+#include "modules/registry.hpp"
+
+#include "modules/dem/dem_module.hpp"
+
+namespace rb {
+
+const ModuleRegistry& module_registry() {
+  static const ModuleRegistry registry = {
+      {"dem", "bonded-disk rock (Lanari & Fakhimi 2015, 2.1)", &dem::make_dem_module},
+  };
+  return registry;
+}
+
+}  // namespace rb
