@@ -1,7 +1,8 @@
 // rockblast: loads a JSON case and runs it.
 //   rockblast run CASE.json --out DIR [--threads N] [--set key=value ...]
 //   rockblast check CASE.json [--set key=value ...]
-// Exit codes: 0 success, 2 invalid input, 3 numerical stop.
+// Exit codes: 0 success, 2 invalid input, 3 numerical stop, 4 interrupted by a signal (the
+// output written until then is kept).
 #include <fstream>
 #include <iostream>
 #include <memory>
@@ -60,8 +61,8 @@ int main(int argc, char** argv) {
     }
     auto d = sim.describe();
     for (auto& [name, m] : d["modules"].items()) spdlog::info("{}: {}", name, m.dump());
-    sim.run(out_dir, threads);
-    return rb::kExitOk;
+    const auto summary = sim.run(out_dir, threads);
+    return summary["status"] == "completed" ? rb::kExitOk : rb::kExitInterrupted;
   } catch (const rb::InputError& e) {
     spdlog::error("invalid input: {}", e.what());
     return rb::kExitInput;

@@ -21,5 +21,6 @@ class NumericalStop : public std::runtime_error {
 inline constexpr int kExitOk = 0;
 inline constexpr int kExitInput = 2;
 inline constexpr int kExitNumerical = 3;
+inline constexpr int kExitInterrupted = 4;  // stopped by SIGINT/SIGTERM, output kept
 
 }  // namespace rb

@@ -286,7 +286,7 @@ void ResultFile::write_xdmf() {
       os << "    <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" << fs.count << "\"/>\n";
       auto slab = [&](const std::string& field) {
         std::ostringstream s;
-        s << "<DataItem ItemType=\"HyperSlab\" Dimensions=\"" << fs.count << "\" Type=\"HyperSlab\">"
+        s << "<DataItem ItemType=\"HyperSlab\" Dimensions=\"" << fs.count << "\">"
           << "<DataItem Dimensions=\"3 2\" Format=\"XML\">" << f << " 0 1 1 1 " << fs.count
           << "</DataItem><DataItem Dimensions=\"" << fs.time.rows << " " << fs.count
           << "\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">" << h5 << ":/frames/"

@@ -214,6 +214,10 @@ nlohmann::json Simulation::run(const std::filesystem::path& out_dir, int threads
     sample(step);
     frame(step);
   }
+  if (status == "interrupted") {
+    sample(step);
+    frame(step);
+  }
   std::signal(SIGINT, old_int);
   std::signal(SIGTERM, old_term);
   const double wall =

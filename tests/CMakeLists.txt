@@ -1,10 +1,10 @@
 # Test layout: tests/<category>/<prefix>_<topic>.cpp, category in {unit, physics, determinism,
-# input}. All files of one category sharing a prefix (engine, dem, sph, fem, ...) form one
+# input, output}. All files of one category sharing a prefix (engine, dem, sph, fem, ...) form one
 # GoogleTest executable test_<category>_<prefix>; every TEST is its own ctest entry so
 # `ctest -j2` spreads them over both cores.
 include(GoogleTest)
 set(ROCKBLAST_SOURCE_DIR ${PROJECT_SOURCE_DIR})
-foreach(category unit physics determinism input)
+foreach(category unit physics determinism input output)
   file(GLOB _srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${category}/*.cpp)
   set(_prefixes "")
   foreach(_src ${_srcs})

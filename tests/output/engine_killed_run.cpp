@@ -1,0 +1,69 @@
+// A run killed mid-way leaves a readable result.h5 with every frame and crack flushed until
+// then (SWMR mode), and a terminated run stops cleanly with its summary written.
+#include <gtest/gtest.h>
+
+#include <hdf5.h>
+
+#include "support/cli.hpp"
+
+using namespace rb::test;
+
+namespace {
+
+hsize_t rows(hid_t file, const char* path) {
+  hid_t d = H5Dopen2(file, path, H5P_DEFAULT);
+  if (d < 0) return 0;
+  hid_t s = H5Dget_space(d);
+  hsize_t dims[2] = {0, 0};
+  H5Sget_simple_extent_dims(s, dims, nullptr);
+  H5Sclose(s);
+  H5Dclose(d);
+  return dims[0];
+}
+
+std::vector<double> read_all(hid_t file, const char* path) {
+  std::vector<double> v(rows(file, path));
+  hid_t d = H5Dopen2(file, path, H5P_DEFAULT);
+  if (!v.empty()) H5Dread(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data());
+  H5Dclose(d);
+  return v;
+}
+
+}  // namespace
+
+TEST(KilledRun, ResultFileStaysReadableAfterSigkill) {
+  const auto dir = scratch("killed");
+  // The paper-size case runs for several seconds; SIGKILL it after about two.
+  const std::string cmd = "timeout -s KILL 2.5 " + std::string(ROCKBLAST_BINARY) + " run " +
+                          source_path("configs/blast-pulse-1x.json") + " --out " + dir.string() +
+                          " --log warn --set output.frame_interval_s=2e-6 --set output.series_interval_s=2e-7";
+  std::system(cmd.c_str());
+  ASSERT_TRUE(std::filesystem::exists(dir / "result.h5"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "summary.json")) << "the run was meant to be killed";
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  hid_t f = H5Fopen((dir / "result.h5").c_str(), H5F_ACC_RDONLY | H5F_ACC_SWMR_READ, H5P_DEFAULT);
+  ASSERT_GE(f, 0) << "result.h5 of a killed run must open";
+  const auto t = read_all(f, "/frames/disks/time_s");
+  ASSERT_GE(t.size(), 2u) << "the initial frame and at least one more were flushed";
+  EXPECT_GE(rows(f, "/frames/disks/x_m"), t.size());
+  const auto x = read_all(f, "/series/time_s");
+  EXPECT_GT(x.size(), 2u);
+  const auto crack_t = read_all(f, "/logs/cracks/time_s");
+  for (std::size_t k = 1; k < crack_t.size(); ++k) ASSERT_GE(crack_t[k], crack_t[k - 1]);
+  H5Fclose(f);
+}
+
+TEST(KilledRun, SigtermStopsCleanlyWithSummary) {
+  const auto dir = scratch("terminated");
+  const std::string cmd = "timeout --preserve-status -s TERM 1.5 " + std::string(ROCKBLAST_BINARY) + " run " +
+                          source_path("configs/blast-pulse-1x.json") + " --out " + dir.string() +
+                          " --log warn";
+  const int status = std::system(cmd.c_str());
+  EXPECT_EQ(WEXITSTATUS(status), 4);
+  const auto s = read_json(dir / "summary.json");
+  EXPECT_EQ(s["status"], "interrupted");
+  hid_t f = H5Fopen((dir / "result.h5").c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  ASSERT_GE(f, 0) << "a cleanly stopped run closes its file normally";
+  EXPECT_GE(rows(f, "/frames/disks/time_s"), 2u) << "the stop writes a last frame";
+  H5Fclose(f);
+}

@@ -1,0 +1,85 @@
+// P-wave speed of the bonded-disk specimen: a short pressure pulse in the borehole, the arrival
+// of the front (half of each annulus's peak radial velocity) along the radius, and the slope of
+// radius against arrival time. Compared with Cp = sqrt((lambda + 2 mu)/rho) = 3947.8 m/s of
+// Lanari & Fakhimi (2015), Eqs. 3-5, for E = 40.1 GPa, nu = 0.12, rho = 2661 kg/m^3.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "support/sim.hpp"
+
+using namespace rb;
+using rb::test::Stepper;
+
+namespace {
+
+double measured_wave_speed(int seed) {
+  nlohmann::json dem = {
+      {"specimen", rb::test::disc_specimen(0.1, 0.00525, seed)},
+      {"density_kg_per_m3", 2661},
+      {"contact", rb::test::rock_contact(1e3)},  // elastic: no bond may fail
+      {"loading",
+       {{"borehole_pressure", {{"peak_pa", 5e7}, {"rise_time_s", 0.5e-6}, {"decay_time_s", 2e-6}}}}}};
+  Stepper s(rb::test::dem_case(dem, 1.0));
+  const double r0 = 0.008, dr = 0.002;
+  const int bins = 16;  // 8 .. 40 mm
+  std::vector<std::vector<double>> vr(bins);
+  std::vector<double> times;
+  const double t_end = 12e-6;  // before the reflection from the 50 mm edge returns to 40 mm
+  while (s.t() < t_end) {
+    s.step();
+    times.push_back(s.t());
+    const auto& d = s.sim().scene().disks;
+    std::vector<double> sum(bins, 0.0);
+    std::vector<int> cnt(bins, 0);
+    for (std::size_t k = 0; k < d.size(); ++k) {
+      const double r = std::hypot(d.x[k], d.y[k]);
+      const int b = static_cast<int>((r - r0) / dr);
+      if (r < r0 || b >= bins) continue;
+      sum[b] += (d.vx[k] * d.x[k] + d.vy[k] * d.y[k]) / r;
+      ++cnt[b];
+    }
+    for (int b = 0; b < bins; ++b) vr[b].push_back(cnt[b] ? sum[b] / cnt[b] : 0.0);
+  }
+  EXPECT_EQ(s.dem().tensile_cracks() + s.dem().shear_cracks(), 0u);
+  // Arrival: first time the annulus's mean radial velocity reaches half its maximum.
+  std::vector<double> rs, ts;
+  for (int b = 0; b < bins; ++b) {
+    double vmax = 0;
+    for (double v : vr[b]) vmax = std::max(vmax, v);
+    for (std::size_t k = 0; k < times.size(); ++k)
+      if (vr[b][k] >= 0.5 * vmax) {
+        rs.push_back(r0 + (b + 0.5) * dr);
+        ts.push_back(times[k]);
+        break;
+      }
+  }
+  // Least-squares slope dr/dt.
+  const double n = static_cast<double>(rs.size());
+  double mr = 0, mt = 0;
+  for (std::size_t k = 0; k < rs.size(); ++k) {
+    mr += rs[k] / n;
+    mt += ts[k] / n;
+  }
+  double num = 0, den = 0;
+  for (std::size_t k = 0; k < rs.size(); ++k) {
+    num += (ts[k] - mt) * (rs[k] - mr);
+    den += (ts[k] - mt) * (ts[k] - mt);
+  }
+  return num / den;
+}
+
+}  // namespace
+
+TEST(DemWaveSpeed, PWaveSpeedAgainstThePapersValue) {
+  const double cp = measured_wave_speed(1);
+  const double paper = 3947.8;
+  std::printf("P-wave speed: measured %.1f m/s, paper's sqrt((lambda+2mu)/rho) %.1f m/s (%+.1f %%)\n",
+              cp, paper, 100 * (cp / paper - 1));
+  RecordProperty("p_wave_speed_m_per_s", std::to_string(cp));
+  // Our packing is not the paper's (solid fraction 0.79 against their implied 0.84, coordination
+  // ~4), so its modulus differs; the band is the spread of bonded-disk packings of this kind.
+  EXPECT_GT(cp, 0.75 * paper);
+  EXPECT_LT(cp, 1.25 * paper);
+}

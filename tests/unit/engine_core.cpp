@@ -1,0 +1,204 @@
+// Engine building blocks: neighbour pairs against brute force, fixed-order reductions,
+// permutations, the step graph and the strict case reader.
+#include <gtest/gtest.h>
+
+#include <mutex>
+#include <random>
+
+#include <tbb/global_control.h>
+
+#include "engine/case.hpp"
+#include "engine/graph.hpp"
+#include "engine/grid.hpp"
+#include "engine/parallel.hpp"
+#include "engine/soa.hpp"
+
+using namespace rb;
+
+namespace {
+
+struct Points {
+  std::vector<double> x, y, r;
+};
+
+Points random_points(std::size_t n, std::uint64_t seed) {
+  std::mt19937_64 g(seed);
+  Points p;
+  for (std::size_t k = 0; k < n; ++k) {
+    p.x.push_back(static_cast<double>(g() % 100000) * 1e-5);
+    p.y.push_back(static_cast<double>(g() % 100000) * 1e-5);
+    p.r.push_back(0.004 + static_cast<double>(g() % 1000) * 4e-6);
+  }
+  return p;
+}
+
+}  // namespace
+
+TEST(Grid, FindPairsMatchesBruteForceInCanonicalOrder) {
+  const auto p = random_points(3000, 7);
+  const double pad = 0.001;
+  const PairList pairs = find_pairs(p.x, p.y, p.r, pad);
+  PairList brute;
+  for (std::uint32_t a = 0; a < p.x.size(); ++a)
+    for (std::uint32_t b = a + 1; b < p.x.size(); ++b) {
+      const double dx = p.x[b] - p.x[a], dy = p.y[b] - p.y[a], c = p.r[a] + p.r[b] + pad;
+      if (dx * dx + dy * dy < c * c) {
+        brute.i.push_back(a);
+        brute.j.push_back(b);
+      }
+    }
+  ASSERT_GT(brute.size(), 1000u);
+  EXPECT_EQ(pairs.i, brute.i);
+  EXPECT_EQ(pairs.j, brute.j);
+}
+
+TEST(Grid, CrossPairsMatchBruteForce) {
+  const auto a = random_points(500, 1), b = random_points(800, 2);
+  const PairList pairs = find_cross_pairs(a.x, a.y, a.r, b.x, b.y, b.r, 0.0);
+  std::size_t brute = 0;
+  for (std::size_t p = 0; p < a.x.size(); ++p)
+    for (std::size_t q = 0; q < b.x.size(); ++q) {
+      const double dx = b.x[q] - a.x[p], dy = b.y[q] - a.y[p], c = a.r[p] + b.r[q];
+      brute += dx * dx + dy * dy < c * c;
+    }
+  EXPECT_EQ(pairs.size(), brute);
+  for (std::size_t k = 1; k < pairs.size(); ++k)
+    EXPECT_TRUE(pairs.i[k - 1] < pairs.i[k] ||
+                (pairs.i[k - 1] == pairs.i[k] && pairs.j[k - 1] < pairs.j[k]));
+}
+
+TEST(Grid, IncidenceListsEveryPairOnBothSidesInOrder) {
+  const auto p = random_points(1000, 3);
+  const PairList pairs = find_pairs(p.x, p.y, p.r, 0.0);
+  const Csr csr = incidence(pairs, p.x.size());
+  EXPECT_EQ(csr.item.size(), 2 * pairs.size());
+  for (std::size_t e = 0; e < p.x.size(); ++e)
+    for (auto k = csr.offset[e]; k < csr.offset[e + 1]; ++k) {
+      const auto c = csr.item[k];
+      EXPECT_TRUE(pairs.i[c] == e || pairs.j[c] == e);
+      if (k > csr.offset[e]) EXPECT_LT(csr.item[k - 1], c);
+    }
+}
+
+TEST(Grid, MortonOrderIsAPermutation) {
+  const auto p = random_points(2000, 4);
+  auto order = morton_order(p.x, p.y, 0.01);
+  std::sort(order.begin(), order.end());
+  for (std::uint32_t k = 0; k < order.size(); ++k) ASSERT_EQ(order[k], k);
+}
+
+TEST(Parallel, OrderedSumIsIdenticalOnOneAndTwoThreads) {
+  std::vector<double> v(100003);
+  std::mt19937_64 g(5);
+  for (auto& x : v) x = static_cast<double>(g() % 1000000) * 1e-7 - 0.05;
+  auto sum = [&] {
+    return ordered_sum(v.size(), [&](std::size_t b, std::size_t e) {
+      double s = 0;
+      for (std::size_t k = b; k < e; ++k) s += v[k];
+      return s;
+    });
+  };
+  double s1, s2;
+  {
+    tbb::global_control c(tbb::global_control::max_allowed_parallelism, 1);
+    s1 = sum();
+  }
+  {
+    tbb::global_control c(tbb::global_control::max_allowed_parallelism, 2);
+    s2 = sum();
+  }
+  EXPECT_EQ(s1, s2);  // bit-identical, not merely close
+}
+
+namespace {
+struct TwoFields {
+  std::vector<double> a;
+  std::vector<int> b;
+  template <class V>
+  void visit_fields(V&& v) {
+    v("a", a);
+    v("b", b);
+  }
+};
+}  // namespace
+
+TEST(Soa, PermuteStoreAppliesOnePermutationToAllFields) {
+  TwoFields s{{10, 20, 30}, {1, 2, 3}};
+  const std::vector<std::uint32_t> p = {2, 0, 1};
+  permute_store(s, p);
+  EXPECT_EQ(s.a, (std::vector<double>{30, 10, 20}));
+  EXPECT_EQ(s.b, (std::vector<int>{3, 1, 2}));
+}
+
+TEST(StepGraph, RunsStagesInOrderAndRefusesConflictingWrites) {
+  StepGraph g;
+  std::vector<std::string> log;
+  std::mutex m;
+  auto rec = [&](std::string s) {
+    return [&, s](const StepContext&) {
+      std::lock_guard lock(m);
+      log.push_back(s);
+    };
+  };
+  g.add(Stage::kIntegrate, "c", {"f"}, {"v"}, rec("c"));
+  g.add(Stage::kPredict, "a", {}, {"x"}, rec("a"));
+  g.add(Stage::kForces, "b", {"x"}, {"f"}, rec("b"));
+  g.build();
+  g.run({0.0, 0});
+  g.run({1.0, 1});
+  EXPECT_EQ(log, (std::vector<std::string>{"a", "b", "c", "a", "b", "c"}));
+  EXPECT_NE(g.dot().find("cluster_2"), std::string::npos);
+
+  StepGraph bad;
+  bad.add(Stage::kForces, "p", {}, {"f"}, [](const StepContext&) {});
+  bad.add(Stage::kForces, "q", {}, {"f"}, [](const StepContext&) {});
+  EXPECT_THROW(bad.build(), std::logic_error);
+}
+
+TEST(StepGraph, TaskExceptionsSurfaceAtRun) {
+  StepGraph g;
+  g.add(Stage::kForces, "boom", {}, {}, [](const StepContext&) { throw NumericalStop("nan"); });
+  g.build();
+  EXPECT_THROW(g.run({}), NumericalStop);
+}
+
+TEST(CaseReader, ReportsUnknownKeysWithTheAllowedOnes) {
+  CaseReader r(nlohmann::json::parse(R"({"a": {"radius_mm": 3, "comment": "ok"}})"));
+  auto a = r.root().object("a");
+  EXPECT_EQ(a.number_or("radius_m", 1.0, positive()), 1.0);
+  try {
+    r.check_all_read();
+    FAIL() << "unknown key accepted";
+  } catch (const InputError& e) {
+    const std::string msg = e.what();
+    EXPECT_NE(msg.find("a.radius_mm: unknown key"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("did you mean \"radius_m\""), std::string::npos) << msg;
+  }
+}
+
+TEST(CaseReader, RangesAndTypesNameThePathAndValue) {
+  CaseReader r(nlohmann::json::parse(R"({"m": {"k": -2, "s": "x", "n": [1, 2]}})"));
+  auto m = r.root().object("m");
+  EXPECT_THROW(m.number("k", positive()), InputError);
+  try {
+    m.number("k", positive());
+  } catch (const InputError& e) {
+    EXPECT_STREQ(e.what(), "m.k: must be > 0, got -2");
+  }
+  EXPECT_THROW(m.number("s", any_number()), InputError);
+  EXPECT_THROW(m.numbers("n", 3, any_number()), InputError);
+  EXPECT_THROW(m.number("absent", any_number()), InputError);
+  EXPECT_THROW(m.choice("s", {"a", "b"}), InputError);
+}
+
+TEST(CaseReader, OverridesSetNestedKeysAsJson) {
+  nlohmann::json doc = nlohmann::json::parse(R"({"a": {"b": 1, "l": [{"c": 2}]}})");
+  apply_override(doc, "a.b=2.5");
+  apply_override(doc, "a.l.0.c=[1,2]");
+  apply_override(doc, "a.name=granite");
+  EXPECT_EQ(doc["a"]["b"], 2.5);
+  EXPECT_EQ(doc["a"]["l"][0]["c"], nlohmann::json::parse("[1,2]"));
+  EXPECT_EQ(doc["a"]["name"], "granite");
+  EXPECT_THROW(apply_override(doc, "a.l.5.c=1"), InputError);
+  EXPECT_THROW(apply_override(doc, "justakey"), InputError);
+}
