@@ -14,12 +14,12 @@
 namespace rb {
 
 enum class Stage : int {
-  kPredict,      // first half kick and drift
+  kPredict,      // drift (positions from velocities)
   kGrid,         // neighbour structures
   kForces,       // per-pair / per-element forces of each module
   kCoupling,     // forces between modules
   kGather,       // per-entity sums of per-pair forces, in fixed order
-  kIntegrate,    // second half kick, module state updates
+  kIntegrate,    // kick (velocities from forces), module state updates
   kDiagnostics,  // health checks, energies
   kOutput,       // series, frames, logs
 };

@@ -14,7 +14,8 @@ struct DiskStore {
   std::vector<double> vx, vy;             // velocity, m/s
   std::vector<double> theta, omega;       // rotation, rad, and angular velocity, rad/s
   std::vector<double> radius_m, mass_kg, inertia_kg_m2;
-  std::vector<double> fx, fy, torque;     // gathered contact forces (N/m) and torque (N)
+  std::vector<double> fx, fy, torque;     // total force (N/m) and torque (N) of the step:
+                                          // gathered contacts plus external loads
   std::vector<double> fx_ext, fy_ext;     // external loads (N/m), e.g. borehole pressure, gas
   std::vector<std::uint8_t> material;     // index into the module's material table
   std::vector<std::uint8_t> prescribed;   // 1: velocity prescribed, forces do not move it
@@ -64,10 +65,9 @@ struct ContactStore {
   std::vector<double> un_ref_m;     // reference overlap of the stress-free bonded state, m
   std::vector<std::uint8_t> flags;  // ContactFlag bits
   std::vector<std::uint8_t> material;  // contact law parameters (rock, joint, ...)
-  // Per-step results.
-  std::vector<double> fx, fy;        // force on j (on i: the opposite), N/m
-  std::vector<double> ti, tj;        // torque on i and j, N
-  std::vector<double> dissipated_j;  // energy dissipated in this contact this step, J/m
+  // Per-step results: the force on j (on i the opposite), N/m. The torque on either disk is
+  // -radius * fs, so fs serves both.
+  std::vector<double> fx, fy;
 
   std::size_t size() const { return i.size(); }
 
@@ -82,9 +82,6 @@ struct ContactStore {
     v("material", material);
     v("fx", fx);
     v("fy", fy);
-    v("ti", ti);
-    v("tj", tj);
-    v("dissipated_j", dissipated_j);
   }
   void resize(std::size_t n) {
     visit_fields([n](auto, auto& f) { f.resize(n); });

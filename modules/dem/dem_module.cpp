@@ -63,6 +63,7 @@ DemModule::DemModule(const CaseNode& node, Scene& scene)
   critical_dt_s_ = safety_factor_ * std::sqrt(mmin / kmax);
 
   damping_scratch_.assign(damping_ > 0 ? disks_.size() : 0, 0.0);
+  moved_chunk_.assign((disks_.size() + kDiskChunk - 1) / kDiskChunk, 0.0);
   rebuild_neighbours(true);
   // Bonds at all initially touching pairs, cemented stress-free in the packed state.
   for (std::size_t c = 0; c < contacts_.size(); ++c) {
@@ -381,9 +382,6 @@ void DemModule::rebuild_neighbours(bool reorder) {
   const std::size_t m = merged.i.size();
   merged.fx.assign(m, 0.0);
   merged.fy.assign(m, 0.0);
-  merged.ti.assign(m, 0.0);
-  merged.tj.assign(m, 0.0);
-  merged.dissipated_j.assign(m, 0.0);
   contacts_ = std::move(merged);
   incidence_ = incidence(PairList{contacts_.i, contacts_.j}, n);
   for (std::size_t e = 0; e < n; ++e)
@@ -394,20 +392,14 @@ void DemModule::rebuild_neighbours(bool reorder) {
   x_ref_ = disks_.x;
   y_ref_ = disks_.y;
   block_broke_.assign((m + kContactBlock - 1) / kContactBlock, 0);
+  block_dissipated_.assign(block_broke_.size(), 0.0);
   ++rebuilds_;
 }
 
 void DemModule::update_neighbours() {
-  const std::size_t n = disks_.size();
   const double limit = 0.25 * skin_m_ * skin_m_;  // (skin/2)^2
-  const double moved = ordered_max(n, [&](std::size_t b, std::size_t e) {
-    double mx = 0;
-    for (std::size_t k = b; k < e; ++k) {
-      const double dx = disks_.x[k] - x_ref_[k], dy = disks_.y[k] - y_ref_[k];
-      mx = std::max(mx, dx * dx + dy * dy);
-    }
-    return mx;
-  });
+  double moved = 0.0;
+  for (double m : moved_chunk_) moved = std::max(moved, m);
   if (moved > limit || !std::isfinite(moved))
     rebuild_neighbours(reorder_every_ > 0 && rebuilds_ % reorder_every_ == 0);
 }
@@ -415,52 +407,78 @@ void DemModule::update_neighbours() {
 void DemModule::contact_forces() {
   const std::size_t nc = contacts_.size();
   const double dt = dt_s_;
-  const auto* X = disks_.x.data();
-  const auto* Y = disks_.y.data();
-  const auto* VX = disks_.vx.data();
-  const auto* VY = disks_.vy.data();
-  const auto* W = disks_.omega.data();
-  const auto* R = disks_.radius_m.data();
+  const double* X_ = disks_.x.data();
+  const double* Y_ = disks_.y.data();
+  const double* VX_ = disks_.vx.data();
+  const double* VY_ = disks_.vy.data();
+  const double* W_ = disks_.omega.data();
+  const double* R_ = disks_.radius_m.data();
+  const std::uint32_t* CI_ = contacts_.i.data();
+  const std::uint32_t* CJ_ = contacts_.j.data();
+  double* FN_ = contacts_.fn.data();
+  double* FS_ = contacts_.fs.data();
+  double* UREF_ = contacts_.un_ref_m.data();
+  std::uint8_t* FL_ = contacts_.flags.data();
+  const std::uint8_t* MAT_ = contacts_.material.data();
+  double* FX_ = contacts_.fx.data();
+  double* FY_ = contacts_.fy.data();
+  const ContactMaterial* mats = materials_.data();
+  std::uint8_t* block_broke = block_broke_.data();
+  double* block_dissipated = block_dissipated_.data();
   const std::size_t blocks = block_broke_.size();
   parallel_for(
       blocks,
-      [&](std::size_t b0, std::size_t b1) {
+      [=](std::size_t b0, std::size_t b1) {
+        const double* __restrict X = X_;
+        const double* __restrict Y = Y_;
+        const double* __restrict VX = VX_;
+        const double* __restrict VY = VY_;
+        const double* __restrict W = W_;
+        const double* __restrict R = R_;
+        const std::uint32_t* __restrict CI = CI_;
+        const std::uint32_t* __restrict CJ = CJ_;
+        double* __restrict FN = FN_;
+        double* __restrict FS = FS_;
+        double* __restrict UREF = UREF_;
+        std::uint8_t* __restrict FL = FL_;
+        const std::uint8_t* __restrict MAT = MAT_;
+        double* __restrict FX = FX_;
+        double* __restrict FY = FY_;
         for (std::size_t blk = b0; blk < b1; ++blk) {
           std::uint8_t broke = 0;
+          double dissipated = 0.0;  // summed in contact order within the block
           const std::size_t end = std::min(nc, (blk + 1) * kContactBlock);
           for (std::size_t c = blk * kContactBlock; c < end; ++c) {
-            const auto a = contacts_.i[c], b = contacts_.j[c];
+            const auto a = CI[c], b = CJ[c];
             const double dx = X[b] - X[a], dy = Y[b] - Y[a];
             const double d = std::sqrt(dx * dx + dy * dy);
             const double un = R[a] + R[b] - d;
-            ContactState s{contacts_.fn[c], contacts_.fs[c], contacts_.un_ref_m[c],
-                           contacts_.flags[c]};
-            if (un - s.un_ref_m <= 0.0 && !(s.flags & (kBonded | kTouching))) {
+            if (un - UREF[c] <= 0.0 && !(FL[c] & (kBonded | kTouching))) {
               // The common case for candidates that are apart: nothing to do.
-              if (un <= 0.0) contacts_.un_ref_m[c] = 0.0;
-              contacts_.fx[c] = contacts_.fy[c] = contacts_.ti[c] = contacts_.tj[c] = 0.0;
-              contacts_.dissipated_j[c] = 0.0;
+              if (un <= 0.0) UREF[c] = 0.0;
+              FX[c] = FY[c] = FS[c] = 0.0;
               continue;
             }
-            const double nx = dx / d, ny = dy / d;
+            ContactState s{FN[c], FS[c], UREF[c], FL[c]};
+            const double inv_d = 1.0 / d;
+            const double nx = dx * inv_d, ny = dy * inv_d;
             // Relative velocity of j's contact point with respect to i's, along t = (-ny, nx).
             const double vt = (VX[b] - VX[a]) * -ny + (VY[b] - VY[a]) * nx -
                               (W[a] * R[a] + W[b] * R[b]);
             const ContactGeometry g{nx, ny, un, vt * dt};
-            const ContactEvent ev = update_contact(materials_[contacts_.material[c]], g, s);
-            contacts_.fn[c] = s.fn_n;
-            contacts_.fs[c] = s.fs_n;
-            contacts_.un_ref_m[c] = s.un_ref_m;
-            contacts_.flags[c] = static_cast<std::uint8_t>(s.flags | ev.broke);
-            contacts_.dissipated_j[c] = ev.dissipated_j;
+            const ContactEvent ev = update_contact(mats[MAT[c]], g, s);
+            FN[c] = s.fn_n;
+            FS[c] = s.fs_n;
+            UREF[c] = s.un_ref_m;
+            FL[c] = static_cast<std::uint8_t>(s.flags | ev.broke);
+            dissipated += ev.dissipated_j;
             broke |= ev.broke;
-            // Force on j: Fn along n, Fs along t; torques -r*Fs on both disks.
-            contacts_.fx[c] = s.fn_n * nx - s.fs_n * ny;
-            contacts_.fy[c] = s.fn_n * ny + s.fs_n * nx;
-            contacts_.ti[c] = -R[a] * s.fs_n;
-            contacts_.tj[c] = -R[b] * s.fs_n;
+            // Force on j: Fn along n, Fs along t.
+            FX[c] = s.fn_n * nx - s.fs_n * ny;
+            FY[c] = s.fn_n * ny + s.fs_n * nx;
           }
-          block_broke_[blk] = broke;
+          block_broke[blk] = broke;
+          block_dissipated[blk] = dissipated;
         }
       },
       4);
@@ -477,96 +495,177 @@ void DemModule::external_loads(double t_s) {
 
 void DemModule::gather() {
   const std::size_t n = disks_.size();
-  const auto* off = incidence_.offset.data();
-  const auto* item = incidence_.item.data();
-  const auto* FX = contacts_.fx.data();
-  const auto* FY = contacts_.fy.data();
-  const auto* TI = contacts_.ti.data();
-  const auto* TJ = contacts_.tj.data();
-  parallel_for(n, [&](std::size_t b, std::size_t e) {
+  const std::uint32_t* __restrict off = incidence_.offset.data();
+  const std::uint32_t* __restrict item = incidence_.item.data();
+  const double* __restrict FX = contacts_.fx.data();
+  const double* __restrict FY = contacts_.fy.data();
+  const double* __restrict FS = contacts_.fs.data();
+  const double* __restrict R = disks_.radius_m.data();
+  const double* __restrict EX = disks_.fx_ext.data();
+  const double* __restrict EY = disks_.fy_ext.data();
+  double* __restrict GX = disks_.fx.data();
+  double* __restrict GY = disks_.fy.data();
+  double* __restrict GT = disks_.torque.data();
+  parallel_for(n, [=](std::size_t b, std::size_t e) {
+    const std::uint32_t* __restrict o = off;
+    const std::uint32_t* __restrict it = item;
+    const double* __restrict cfx = FX;
+    const double* __restrict cfy = FY;
+    const double* __restrict cfs = FS;
+    const double* __restrict r = R;
+    const double* __restrict ex = EX;
+    const double* __restrict ey = EY;
+    double* __restrict gx = GX;
+    double* __restrict gy = GY;
+    double* __restrict gt = GT;
     for (std::size_t d = b; d < e; ++d) {
-      double fx = 0, fy = 0, t = 0;
-      for (auto k = off[d]; k < off[d + 1]; ++k) {
-        const auto c = item[k] >> 1;
-        if (item[k] & 1u) {
-          fx += FX[c];
-          fy += FY[c];
-          t += TJ[c];
-        } else {
-          fx -= FX[c];
-          fy -= FY[c];
-          t += TI[c];
-        }
+      double fx = 0, fy = 0, fs = 0;
+      for (auto k = o[d]; k < o[d + 1]; ++k) {
+        const auto c = it[k] >> 1;
+        const double sign = (it[k] & 1u) ? 1.0 : -1.0;  // the stored force acts on j
+        fx += sign * cfx[c];
+        fy += sign * cfy[c];
+        fs += cfs[c];
       }
-      disks_.fx[d] = fx;
-      disks_.fy[d] = fy;
-      disks_.torque[d] = t;
+      gx[d] = fx + ex[d];
+      gy[d] = fy + ey[d];
+      gt[d] = -r[d] * fs;  // every contact's torque on a disk is -radius * Fs
     }
   });
 }
 
-void DemModule::kick(double half_dt) {
+void DemModule::kick(double dt) {
   const std::size_t n = disks_.size();
   const double alpha = damping_;
-  parallel_for(n, [&](std::size_t b, std::size_t e) {
-    for (std::size_t d = b; d < e; ++d) {
-      if (disks_.prescribed[d]) continue;
-      double fx = disks_.fx[d] + disks_.fx_ext[d], fy = disks_.fy[d] + disks_.fy_ext[d];
-      double t = disks_.torque[d];
-      if (alpha > 0) {
-        // Local non-viscous damping (Cundall): a force -alpha*|F|*sign(v) per degree of freedom;
-        // its work (always negative) is booked as dissipated.
-        auto sgn = [](double v) { return v > 0 ? 1.0 : v < 0 ? -1.0 : 0.0; };
-        const double dfx = alpha * std::abs(fx) * sgn(disks_.vx[d]);
-        const double dfy = alpha * std::abs(fy) * sgn(disks_.vy[d]);
-        const double dt_ = alpha * std::abs(t) * sgn(disks_.omega[d]);
-        fx -= dfx;
-        fy -= dfy;
-        t -= dt_;
-        damping_scratch_[d] =
-            (dfx * disks_.vx[d] + dfy * disks_.vy[d] + dt_ * disks_.omega[d]) * half_dt;
+  const std::uint8_t* __restrict held = disks_.prescribed.data();
+  const double* __restrict FX = disks_.fx.data();
+  const double* __restrict FY = disks_.fy.data();
+  const double* __restrict T = disks_.torque.data();
+  const double* __restrict M = disks_.mass_kg.data();
+  const double* __restrict I = disks_.inertia_kg_m2.data();
+  double* __restrict VX = disks_.vx.data();
+  double* __restrict VY = disks_.vy.data();
+  double* __restrict W = disks_.omega.data();
+  if (alpha == 0.0) {
+      // Pointers captured by value and re-declared restrict inside: the loop then keeps them in
+    // registers instead of reloading them through the closure on every iteration.
+    parallel_for(n, [=](std::size_t b, std::size_t e) {
+      const std::uint8_t* __restrict h = held;
+      const double* __restrict fx = FX;
+      const double* __restrict fy = FY;
+      const double* __restrict tq = T;
+      const double* __restrict m = M;
+      const double* __restrict in = I;
+      double* __restrict vx = VX;
+      double* __restrict vy = VY;
+      double* __restrict w = W;
+      for (std::size_t d = b; d < e; ++d) {
+        if (h[d]) continue;
+        const double im = dt / m[d];
+        vx[d] += fx[d] * im;
+        vy[d] += fy[d] * im;
+        w[d] += tq[d] * dt / in[d];
       }
-      const double im = half_dt / disks_.mass_kg[d];
-      disks_.vx[d] += fx * im;
-      disks_.vy[d] += fy * im;
-      disks_.omega[d] += t * half_dt / disks_.inertia_kg_m2[d];
+    });
+    return;
+  }
+  // Local non-viscous damping (Cundall): a force -alpha*|F|*sign(v) per degree of freedom; its
+  // work (always negative) is booked as dissipated.
+  double* __restrict work = damping_scratch_.data();
+  parallel_for(n, [&](std::size_t b, std::size_t e) {
+    auto sgn = [](double v) { return v > 0 ? 1.0 : v < 0 ? -1.0 : 0.0; };
+    for (std::size_t d = b; d < e; ++d) {
+      work[d] = 0.0;
+      if (held[d]) continue;
+      const double dfx = alpha * std::abs(FX[d]) * sgn(VX[d]);
+      const double dfy = alpha * std::abs(FY[d]) * sgn(VY[d]);
+      const double dtq = alpha * std::abs(T[d]) * sgn(W[d]);
+      work[d] = (dfx * VX[d] + dfy * VY[d] + dtq * W[d]) * dt;
+      const double im = dt / M[d];
+      VX[d] += (FX[d] - dfx) * im;
+      VY[d] += (FY[d] - dfy) * im;
+      W[d] += (T[d] - dtq) * dt / I[d];
     }
   });
-  if (alpha > 0)
-    dissipated_j_ += ordered_sum(n, [&](std::size_t b, std::size_t e) {
-      double s = 0;
-      for (std::size_t d = b; d < e; ++d) s += damping_scratch_[d];
-      return s;
-    });
+  dissipated_j_ += ordered_sum(n, [&](std::size_t b, std::size_t e) {
+    double s = 0;
+    for (std::size_t d = b; d < e; ++d) s += work[d];
+    return s;
+  });
 }
 
 void DemModule::predict() {
-  kick(0.5 * dt_s_);
+  if (!started_) {
+    // Velocities in the store are half-step velocities from here on: v(dt/2) = v(0) + a(0) dt/2.
+    kick(0.5 * dt_s_);
+    started_ = true;
+  }
   const std::size_t n = disks_.size();
   const double dt = dt_s_;
-  parallel_for(n, [&](std::size_t b, std::size_t e) {
-    for (std::size_t d = b; d < e; ++d) {
-      disks_.x[d] += disks_.vx[d] * dt;
-      disks_.y[d] += disks_.vy[d] * dt;
-      disks_.theta[d] += disks_.omega[d] * dt;
-    }
-  });
+  double* __restrict X = disks_.x.data();
+  double* __restrict Y = disks_.y.data();
+  double* __restrict TH = disks_.theta.data();
+  const double* __restrict VX = disks_.vx.data();
+  const double* __restrict VY = disks_.vy.data();
+  const double* __restrict W = disks_.omega.data();
+  const double* __restrict X0 = x_ref_.data();
+  const double* __restrict Y0 = y_ref_.data();
+  // Drift, and the largest displacement since the last rebuild for the skin check (a max:
+  // independent of the partition).
+  const std::size_t chunks = moved_chunk_.size();
+  double* moved = moved_chunk_.data();
+  parallel_for(
+      chunks,
+      [=](std::size_t c0, std::size_t c1) {
+        double* __restrict x = X;
+        double* __restrict y = Y;
+        double* __restrict th = TH;
+        const double* __restrict vx = VX;
+        const double* __restrict vy = VY;
+        const double* __restrict w = W;
+        const double* __restrict x0 = X0;
+        const double* __restrict y0 = Y0;
+        for (std::size_t ch = c0; ch < c1; ++ch) {
+          double mx = 0;
+          const std::size_t end = std::min(n, (ch + 1) * kDiskChunk);
+          for (std::size_t d = ch * kDiskChunk; d < end; ++d) {
+            x[d] += vx[d] * dt;
+            y[d] += vy[d] * dt;
+            th[d] += w[d] * dt;
+            const double ux = x[d] - x0[d], uy = y[d] - y0[d];
+            mx = std::max(mx, ux * ux + uy * uy);
+          }
+          moved[ch] = mx;
+        }
+      },
+      1);
 }
 
 void DemModule::finish_step(double /*t_end_s*/) {
-  kick(0.5 * dt_s_);
-  // Work of the loads, trapezoidal in time with synchronous velocities.
+  // Work of the loads, trapezoidal in time with the synchronous velocities of the end of the
+  // step (v(t+dt) = v(t+dt/2) + a(t+dt) dt/2), before the kick moves them on.
   double power = 0.0;
   for (std::size_t k = 0; k < load_disk_.size(); ++k) {
     const auto d = load_disk_[k];
-    power += disks_.fx_ext[d] * disks_.vx[d] + disks_.fy_ext[d] * disks_.vy[d];
+    power += disks_.fx_ext[d] * sync_velocity(d, 0) + disks_.fy_ext[d] * sync_velocity(d, 1);
   }
   // A prescribed disk is held by whatever force cancels the others: its power is -F.v.
   for (auto d : prescribed_disks_)
-    power -= (disks_.fx[d] + disks_.fx_ext[d]) * disks_.vx[d] +
-             (disks_.fy[d] + disks_.fy_ext[d]) * disks_.vy[d] + disks_.torque[d] * disks_.omega[d];
+    power -= disks_.fx[d] * disks_.vx[d] + disks_.fy[d] * disks_.vy[d] +
+             disks_.torque[d] * disks_.omega[d];
   external_work_j_ += 0.5 * dt_s_ * (load_power_w_ + power);
   load_power_w_ = power;
+  // Leapfrog: the two half kicks of velocity Verlet fused into one, v(t+3dt/2) = v(t+dt/2) +
+  // a(t+dt) dt (Cundall & Strack's central difference scheme).
+  kick(dt_s_);
+}
+
+double DemModule::sync_velocity(std::size_t d, int component) const {
+  const double v = component == 0 ? disks_.vx[d] : component == 1 ? disks_.vy[d] : disks_.omega[d];
+  if (!started_ || disks_.prescribed[d]) return v;
+  const double f = component == 0 ? disks_.fx[d] : component == 1 ? disks_.fy[d] : disks_.torque[d];
+  const double inertia = component == 2 ? disks_.inertia_kg_m2[d] : disks_.mass_kg[d];
+  return v - 0.5 * dt_s_ * f / inertia;
 }
 
 void DemModule::collect_cracks(double t_s) {
@@ -596,13 +695,9 @@ void DemModule::collect_cracks(double t_s) {
     }
     block_broke_[blk] = 0;
   }
-  // Energy dissipated this step (friction slip and failing bonds), summed in fixed order.
-  const std::size_t nc = contacts_.size();
-  dissipated_j_ += ordered_sum(nc, [&](std::size_t b, std::size_t e) {
-    double s = 0;
-    for (std::size_t c = b; c < e; ++c) s += contacts_.dissipated_j[c];
-    return s;
-  });
+  // Energy dissipated this step (friction slip and failing bonds): per-block sums of the
+  // force task, added in block order.
+  for (double d : block_dissipated_) dissipated_j_ += d;
 }
 
 void DemModule::check_health(double t_s) {
@@ -712,10 +807,10 @@ void DemModule::write_frame(ResultFile& out, double t_s) {
     const auto id = disks_.id[d];
     f[id] = disks_.x[d];
     f[n + id] = disks_.y[d];
-    f[2 * n + id] = disks_.vx[d];
-    f[3 * n + id] = disks_.vy[d];
+    f[2 * n + id] = sync_velocity(d, 0);
+    f[3 * n + id] = sync_velocity(d, 1);
     f[4 * n + id] = disks_.radius_m[d];
-    f[5 * n + id] = disks_.omega[d];
+    f[5 * n + id] = sync_velocity(d, 2);
   }
   for (std::size_t c = 0; c < contacts_.size(); ++c)
     if ((contacts_.flags[c] & kWasBonded) && !(contacts_.flags[c] & kBonded)) {
@@ -737,9 +832,10 @@ void DemModule::write_events(ResultFile& out) {
 double DemModule::kinetic_energy() const {
   return ordered_sum(disks_.size(), [&](std::size_t b, std::size_t e) {
     double s = 0;
-    for (std::size_t d = b; d < e; ++d)
-      s += 0.5 * disks_.mass_kg[d] * (disks_.vx[d] * disks_.vx[d] + disks_.vy[d] * disks_.vy[d]) +
-           0.5 * disks_.inertia_kg_m2[d] * disks_.omega[d] * disks_.omega[d];
+    for (std::size_t d = b; d < e; ++d) {
+      const double vx = sync_velocity(d, 0), vy = sync_velocity(d, 1), w = sync_velocity(d, 2);
+      s += 0.5 * disks_.mass_kg[d] * (vx * vx + vy * vy) + 0.5 * disks_.inertia_kg_m2[d] * w * w;
+    }
     return s;
   });
 }

@@ -2,7 +2,8 @@
 // The bonded-disk rock (Lanari & Fakhimi 2015, §2.1): disks with translation and rotation,
 // the contact bond law of contact_law.hpp on every candidate pair of a Verlet neighbour list,
 // cracks logged where bonds fail, and prescribed loads. Stepped with velocity Verlet
-// (kick-drift-kick), symplectic for the elastic part so that energy is conserved to O(dt^2).
+// in its leapfrog form (half-step velocities, one kick per step), symplectic for the elastic
+// part so that energy is conserved to O(dt^2).
 #include <memory>
 #include <vector>
 
@@ -46,12 +47,12 @@ class DemModule final : public Module {
   nlohmann::json describe() const override;
 
   // ---- the stages, public so tests and benchmarks can time and drive them one by one ----
-  void predict();                 // first half kick, drift
+  void predict();                 // drift (and the initial half kick on the first call)
   void update_neighbours();       // rebuild the candidate list when the skin is used up
   void contact_forces();          // the law on every candidate pair
   void external_loads(double t_s);  // borehole pressure into fx_ext / fy_ext
   void gather();                  // per-disk sums in fixed order
-  void finish_step(double t_end_s);  // second half kick, work of loads
+  void finish_step(double t_end_s);  // work of the loads, kick
   void collect_cracks(double t_s);
   void check_health(double t_s);
   /// Rebuilds the candidate list now (and optionally reorders disks along a Morton curve).
@@ -79,7 +80,11 @@ class DemModule final : public Module {
   void setup_borehole_rays();
   void remap_after_reorder(std::span<const std::uint32_t> new_to_old);
   std::uint8_t contact_material(std::uint32_t a, std::uint32_t b) const;
-  void kick(double half_dt);
+  void kick(double dt);
+  /// Velocity (component 0, 1) or angular velocity (2) at the end of the last step; the store
+  /// holds half-step velocities once the run has started.
+  double sync_velocity(std::size_t d, int component) const;
+  bool started_ = false;
 
   Scene& scene_;
   DiskStore& disks_;
@@ -102,7 +107,10 @@ class DemModule final : public Module {
   std::vector<double> x_ref_, y_ref_;  // positions at the last rebuild
   std::size_t rebuilds_ = 0;
   std::vector<std::uint8_t> block_broke_;  // per block of contacts: a bond failed this step
+  std::vector<double> block_dissipated_;    // per block of contacts: energy dissipated this step
   static constexpr std::size_t kContactBlock = 1024;
+  std::vector<double> moved_chunk_;  // per chunk of disks: largest squared displacement
+  static constexpr std::size_t kDiskChunk = 2048;
 
   // Loads.
   bool has_pressure_ = false;
