@@ -175,6 +175,18 @@ Csr incidence(const PairList& pairs, std::size_t n) {
   return csr;
 }
 
+Csr rows_of(std::span<const std::uint32_t> keys, std::size_t n) {
+  Csr csr;
+  csr.offset.assign(n + 1, 0);
+  for (auto k : keys) ++csr.offset[k + 1];
+  for (std::size_t e = 1; e <= n; ++e) csr.offset[e] += csr.offset[e - 1];
+  csr.item.resize(keys.size());
+  std::vector<std::uint32_t> fill(csr.offset.begin(), csr.offset.end() - 1);
+  for (std::size_t k = 0; k < keys.size(); ++k)
+    csr.item[fill[keys[k]]++] = static_cast<std::uint32_t>(k);
+  return csr;
+}
+
 std::vector<std::uint32_t> morton_order(std::span<const double> x, std::span<const double> y,
                                         double cell_m) {
   const std::size_t n = x.size();

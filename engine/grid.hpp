@@ -37,6 +37,9 @@ PairList find_cross_pairs(std::span<const double> xa, std::span<const double> ya
 /// the fixed order in which per-pair forces are gathered.
 Csr incidence(const PairList& pairs, std::size_t n);
 
+/// For each of n entities e, the indices k with keys[k] == e, increasing (a counting sort).
+Csr rows_of(std::span<const std::uint32_t> keys, std::size_t n);
+
 /// A permutation new_to_old ordering points along a Morton (Z-order) curve of cells of the
 /// given size, for memory locality of neighbour loops. Ties keep index order.
 std::vector<std::uint32_t> morton_order(std::span<const double> x, std::span<const double> y,

@@ -383,12 +383,10 @@ void DemModule::rebuild_neighbours(bool reorder) {
   merged.fx.assign(m, 0.0);
   merged.fy.assign(m, 0.0);
   contacts_ = std::move(merged);
-  incidence_ = incidence(PairList{contacts_.i, contacts_.j}, n);
-  for (std::size_t e = 0; e < n; ++e)
-    for (auto k = incidence_.offset[e]; k < incidence_.offset[e + 1]; ++k) {
-      const auto c = incidence_.item[k];
-      incidence_.item[k] = (c << 1) | (contacts_.j[c] == e ? 1u : 0u);
-    }
+  // Contacts are sorted by i, so a disk's i-side contacts are one contiguous range; its j-side
+  // contacts are listed in increasing order.
+  as_i_ = rows_of(contacts_.i, n).offset;
+  as_j_ = rows_of(contacts_.j, n);
   x_ref_ = disks_.x;
   y_ref_ = disks_.y;
   block_broke_.assign((m + kContactBlock - 1) / kContactBlock, 0);
@@ -495,8 +493,9 @@ void DemModule::external_loads(double t_s) {
 
 void DemModule::gather() {
   const std::size_t n = disks_.size();
-  const std::uint32_t* __restrict off = incidence_.offset.data();
-  const std::uint32_t* __restrict item = incidence_.item.data();
+  const std::uint32_t* __restrict first_i = as_i_.data();
+  const std::uint32_t* __restrict off_j = as_j_.offset.data();
+  const std::uint32_t* __restrict item_j = as_j_.item.data();
   const double* __restrict FX = contacts_.fx.data();
   const double* __restrict FY = contacts_.fy.data();
   const double* __restrict FS = contacts_.fs.data();
@@ -507,8 +506,9 @@ void DemModule::gather() {
   double* __restrict GY = disks_.fy.data();
   double* __restrict GT = disks_.torque.data();
   parallel_for(n, [=](std::size_t b, std::size_t e) {
-    const std::uint32_t* __restrict o = off;
-    const std::uint32_t* __restrict it = item;
+    const std::uint32_t* __restrict fi = first_i;
+    const std::uint32_t* __restrict oj = off_j;
+    const std::uint32_t* __restrict it = item_j;
     const double* __restrict cfx = FX;
     const double* __restrict cfy = FY;
     const double* __restrict cfs = FS;
@@ -519,12 +519,18 @@ void DemModule::gather() {
     double* __restrict gy = GY;
     double* __restrict gt = GT;
     for (std::size_t d = b; d < e; ++d) {
+      // Fixed order: the contacts where d is i (the stored force acts on j: subtract), then
+      // those where d is j.
       double fx = 0, fy = 0, fs = 0;
-      for (auto k = o[d]; k < o[d + 1]; ++k) {
-        const auto c = it[k] >> 1;
-        const double sign = (it[k] & 1u) ? 1.0 : -1.0;  // the stored force acts on j
-        fx += sign * cfx[c];
-        fy += sign * cfy[c];
+      for (auto c = fi[d]; c < fi[d + 1]; ++c) {
+        fx -= cfx[c];
+        fy -= cfy[c];
+        fs += cfs[c];
+      }
+      for (auto k = oj[d]; k < oj[d + 1]; ++k) {
+        const auto c = it[k];
+        fx += cfx[c];
+        fy += cfy[c];
         fs += cfs[c];
       }
       gx[d] = fx + ex[d];

@@ -103,7 +103,8 @@ class DemModule final : public Module {
   PackingStats packing_stats_;
 
   // Neighbour list state.
-  Csr incidence_;             // per disk: contact index << 1 | (1 if the disk is j)
+  std::vector<std::uint32_t> as_i_;  // contacts [as_i_[d], as_i_[d+1]) have i == d
+  Csr as_j_;                         // per disk: the contacts with j == d, increasing
   std::vector<double> x_ref_, y_ref_;  // positions at the last rebuild
   std::size_t rebuilds_ = 0;
   std::vector<std::uint8_t> block_broke_;  // per block of contacts: a bond failed this step
