@@ -8,6 +8,9 @@ namespace rb {
 struct Scene {
   DiskStore disks;
   ContactStore contacts;
+  /// The finite-element mesh (filled by the fem module; empty otherwise).
+  FemNodeStore fem_nodes;
+  FemElementStore fem_elements;
   /// Bumped whenever the disk store is reordered, so that index-based structures held
   /// elsewhere (coupling pair lists) know to rebuild.
   std::uint64_t disk_order_epoch = 0;

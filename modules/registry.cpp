@@ -1,12 +1,15 @@
 #include "modules/registry.hpp"
 
 #include "modules/dem/dem_module.hpp"
+#include "modules/fem/fem_module.hpp"
 
 namespace rb {
 
 const ModuleRegistry& module_registry() {
   static const ModuleRegistry registry = {
       {"dem", "bonded-disk rock (Lanari & Fakhimi 2015, 2.1)", &dem::make_dem_module},
+      {"fem", "explicit plane-strain quadrilaterals, the copper liner (Lanari & Fakhimi 2015, 6)",
+       &fem::make_fem_module},
   };
   return registry;
 }

@@ -1,6 +1,8 @@
 #pragma once
 // A load or velocity as a function of time: piecewise linear through (t_s, value) points, held
-// constant before the first and after the last point.
+// constant before the first and after the last point; or a pulse (linear rise to a peak, then
+// exponential decay), the borehole pressure shape the rock module uses as well.
+#include <cmath>
 #include <cstddef>
 #include <stdexcept>
 #include <string>
@@ -17,6 +19,18 @@ class TimeHistory {
   static TimeHistory ramp(double value, double ramp_s) {
     return TimeHistory({0.0, ramp_s}, {0.0, value});
   }
+  /// 0 at t <= 0, linear rise to `peak` at rise_s (0: a jump at t = 0), then
+  /// peak * exp(-(t - rise_s) / decay_s).
+  static TimeHistory pulse(double peak, double rise_s, double decay_s) {
+    if (!(rise_s >= 0.0 && decay_s > 0.0))
+      throw std::invalid_argument("time history: pulse needs rise >= 0 and decay > 0");
+    TimeHistory h;
+    h.pulse_ = true;
+    h.peak_ = peak;
+    h.rise_s_ = rise_s;
+    h.decay_s_ = decay_s;
+    return h;
+  }
   /// Points must have strictly increasing times; throws std::invalid_argument otherwise.
   TimeHistory(std::vector<double> t_s, std::vector<double> value)
       : t_s_(std::move(t_s)), value_(std::move(value)) {
@@ -30,6 +44,11 @@ class TimeHistory {
   }
 
   double operator()(double t) const {
+    if (pulse_) {
+      if (t < 0.0 || (t == 0.0 && rise_s_ > 0.0)) return 0.0;
+      if (t < rise_s_) return peak_ * t / rise_s_;
+      return peak_ * std::exp(-(t - rise_s_) / decay_s_);
+    }
     if (t <= t_s_.front()) return value_.front();
     if (t >= t_s_.back()) return value_.back();
     std::size_t k = 1;
@@ -43,6 +62,8 @@ class TimeHistory {
 
  private:
   std::vector<double> t_s_, value_;
+  bool pulse_ = false;
+  double peak_ = 0.0, rise_s_ = 0.0, decay_s_ = 1.0;
 };
 
 }  // namespace rb::fem

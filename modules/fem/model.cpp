@@ -23,8 +23,15 @@ std::string fmt(const char* f, double v) {
 
 }  // namespace
 
-Model::Model(const Mesh& mesh, std::vector<Material> materials, Controls controls)
-    : mesh_(mesh), materials_(std::move(materials)), controls_(controls) {
+Model::Model(const Mesh& mesh, std::vector<Material> materials, Controls controls,
+             NodeStore* node_store, ElementStore* element_store)
+    : own_nodes_(node_store ? nullptr : std::make_unique<NodeStore>()),
+      own_elements_(element_store ? nullptr : std::make_unique<ElementStore>()),
+      nodes(node_store ? *node_store : *own_nodes_),
+      elements(element_store ? *element_store : *own_elements_),
+      mesh_(mesh),
+      materials_(std::move(materials)),
+      controls_(controls) {
   const std::size_t nn = mesh.node_count(), ne = mesh.element_count();
   if (mesh.x_m.size() != mesh.y_m.size() || mesh.conn.size() != 4 * ne)
     throw std::invalid_argument("fem mesh: inconsistent array sizes");
@@ -58,7 +65,7 @@ Model::Model(const Mesh& mesh, std::vector<Material> materials, Controls control
   nodes.x0 = mesh.x_m;
   nodes.y0 = mesh.y_m;
   for (auto* v : {&nodes.vx, &nodes.vy, &nodes.mass, &nodes.fx_int, &nodes.fy_int, &nodes.fx_ext,
-                  &nodes.fy_ext, &nodes.fx_rct, &nodes.fy_rct, &nodes.work_ext, &nodes.work_int,
+                  &nodes.fy_ext, &nodes.fx_cpl, &nodes.fy_cpl, &nodes.fx_rct, &nodes.fy_rct, &nodes.work_ext, &nodes.work_int,
                   &nodes.work_damp})
     v->assign(nn, 0.0);
   elements.conn = mesh.conn;
@@ -388,7 +395,7 @@ void Model::element_pass(double dt) {
 
   if (dt > 0.0) last_dt_s_ = dt;
   const double* dts = es.dt_stable.data();
-  critical_dt_s_ = controls_.safety_factor *
+  element_dt_s_ = controls_.safety_factor *
                    ordered_min(
                        ne,
                        [&](std::size_t b, std::size_t e) {
@@ -472,10 +479,24 @@ void Model::apply_loads(double t_s) {
   }
   // A node on a spring k oscillates at omega^2 <= k / m on top of its element frequencies;
   // dt <= 2 / omega (times the safety factor) keeps the spring stable too.
+  support_dt_s_ = std::numeric_limits<double>::infinity();
   for (std::uint32_t n : support_nodes_)
     if (spring_[n] > 0.0)
-      critical_dt_s_ = std::fmin(critical_dt_s_, controls_.safety_factor * 2.0 *
-                                                     std::sqrt(nodes.mass[n] / spring_[n]));
+      support_dt_s_ = std::fmin(support_dt_s_, controls_.safety_factor * 2.0 *
+                                                   std::sqrt(nodes.mass[n] / spring_[n]));
+}
+
+std::size_t Model::limiting_element() const {
+  const double* dts = elements.dt_stable.data();
+  const double lo = ordered_min(
+      elements.size(),
+      [&](std::size_t b, std::size_t e) {
+        double m = std::numeric_limits<double>::infinity();
+        for (std::size_t i = b; i < e; ++i) m = std::fmin(m, dts[i]);
+        return m;
+      },
+      std::numeric_limits<double>::infinity());
+  return first_index(elements.size(), [&](std::size_t e) { return dts[e] == lo; });
 }
 
 void Model::compute_forces(double t_s, double dt_s) {
@@ -500,8 +521,9 @@ void Model::kick(double t_bc_s, double h, double drift_dt) {
       [&](std::size_t b, std::size_t e) {
         for (std::size_t n = b; n < e; ++n) {
           const double m = ns.mass[n];
-          const double fx = ns.fx_ext[n] - ns.fx_int[n];
-          const double fy = ns.fy_ext[n] - ns.fy_int[n];
+          const double ex = ns.fx_ext[n] + ns.fx_cpl[n], ey = ns.fy_ext[n] + ns.fy_cpl[n];
+          const double fx = ex - ns.fx_int[n];
+          const double fy = ey - ns.fy_int[n];
           const double vx0 = ns.vx[n], vy0 = ns.vy[n];
           const bool cx = bc_x_[n] >= 0, cy = bc_y_[n] >= 0;
           const double dx = cx ? 0.0 : -alpha * m * vx0;
@@ -532,8 +554,7 @@ void Model::kick(double t_bc_s, double h, double drift_dt) {
           const double rx = cx ? m * (vx1 - vx0) / h - (fx + fdx) : 0.0;
           const double ry = cy ? m * (vy1 - vy0) / h - (fy + fdy) : 0.0;
           const double bx = 0.5 * (vx0 + vx1), by = 0.5 * (vy0 + vy1);
-          ns.work_ext[n] +=
-              h * ((ns.fx_ext[n] + fdx + rx) * bx + (ns.fy_ext[n] + fdy + ry) * by);
+          ns.work_ext[n] += h * ((ex + fdx + rx) * bx + (ey + fdy + ry) * by);
           ns.work_int[n] += h * (ns.fx_int[n] * bx + ns.fy_int[n] * by);
           ns.work_damp[n] += h * (dx * bx + dy * by);
           ns.fx_rct[n] = rx;
@@ -543,6 +564,7 @@ void Model::kick(double t_bc_s, double h, double drift_dt) {
           if (drift_dt > 0.0) {
             ns.x[n] += drift_dt * vx1;
             ns.y[n] += drift_dt * vy1;
+            ns.fx_cpl[n] = ns.fy_cpl[n] = 0.0;
           }
         }
       },

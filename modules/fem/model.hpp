@@ -7,14 +7,18 @@
 //   forces:    element stresses from the velocity gradient at the mid-step geometry
 //              x(n+1/2) = x(n+1) - dt/2 v(n+1/2); internal forces at x(n+1); loads at t(n+1)
 //   integrate: v(n+1) = v(n+1/2) + dt/2 a(n+1)
-// A coupling module adds its forces to NodeStore::fx_ext / fy_ext between forces and integrate.
+// A coupling module adds its forces to NodeStore::fx_cpl / fy_cpl in the coupling stage; predict
+// clears them after its kick.
 // The model owns no global step: every stage takes the dt it is to use, and critical_dt_s()
 // reports the module's own stability limit.
 //
 // Element: one-point (uniform strain) quadrilateral with Flanagan-Belytschko hourglass control;
 // objective stress update with the Jaumann rate integrated by the Hughes-Winget rotation. See
 // README.md for why these were chosen.
+#include <cmath>
 #include <cstdint>
+#include <limits>
+#include <memory>
 #include <span>
 #include <string>
 #include <vector>
@@ -70,7 +74,11 @@ struct Energies {
 
 class Model {
  public:
-  Model(const Mesh& mesh, std::vector<Material> materials, Controls controls = {});
+  /// The stores are the given ones (the scene's, in a run) or owned by the model (tests).
+  Model(const Mesh& mesh, std::vector<Material> materials, Controls controls = {},
+        NodeStore* node_store = nullptr, ElementStore* element_store = nullptr);
+  Model(const Model&) = delete;
+  Model& operator=(const Model&) = delete;
 
   // --- Setup (before initialize) -------------------------------------------------------------
   /// Follower pressure (Pa, positive pushes into the body) on segments, on the current geometry.
@@ -94,8 +102,11 @@ class Model {
 
   // --- Step stages ---------------------------------------------------------------------------
   /// Largest stable step (s), with the safety factor, for the state after the last force pass.
-  double critical_dt_s() const { return critical_dt_s_; }
-  /// First half kick with the forces of time t_s and the constraints at t_s + dt_s / 2, then drift.
+  double critical_dt_s() const { return std::fmin(element_dt_s_, support_dt_s_); }
+  /// The element whose stable step is the smallest (the first one on a tie).
+  std::size_t limiting_element() const;
+  /// First half kick with the forces of time t_s and the constraints at t_s + dt_s / 2, then
+  /// drift; clears the coupling forces for the coupling stage to fill.
   void predict(double t_s, double dt_s);
   /// Element pass (stresses, per-element forces), module loads at t_s + dt_s: the forces stage.
   void compute_forces(double t_s, double dt_s);
@@ -130,8 +141,13 @@ class Model {
   const Controls& controls() const { return controls_; }
   const Mesh& mesh() const { return mesh_; }
 
-  NodeStore nodes;
-  ElementStore elements;
+ private:
+  std::unique_ptr<NodeStore> own_nodes_;
+  std::unique_ptr<ElementStore> own_elements_;
+
+ public:
+  NodeStore& nodes;
+  ElementStore& elements;
 
  private:
   struct Pressure {
@@ -159,7 +175,8 @@ class Model {
   std::vector<std::int32_t> bc_x_, bc_y_;  // channel per node and component, -1 = free
   std::vector<double> bc_coef_x_, bc_coef_y_;
   std::vector<std::uint32_t> incid_offset_, incid_item_;  // node -> 2 * (4 e + corner), sorted
-  double critical_dt_s_ = 0.0;
+  double element_dt_s_ = 0.0;
+  double support_dt_s_ = std::numeric_limits<double>::infinity();
   double last_dt_s_ = 0.0;  // step of the previous element pass (viscous work bookkeeping)
   bool initialized_ = false;
 };

@@ -171,18 +171,9 @@ LinerRun liner_ring(const LinerSpec& spec) {
     model.add_support(mesh.edge_sets.at("outer"), 2.0 * rock.shear_modulus_pa / ring.outer_radius_m,
                       rock.density_kg_per_m3 * rock.dilatational_speed_m_per_s());
   }
-  if (spec.decay_s > 0) {
-    std::vector<double> ts, ps;
-    for (int k = 0; k <= 160; ++k) {
-      ts.push_back(spec.decay_s * k / 16.0);
-      ps.push_back(spec.pressure_pa * std::exp(-k / 16.0));
-    }
-    ts.push_back(ts.back() * 1.01);
-    ps.push_back(0.0);
-    model.add_pressure(mesh.edge_sets.at("inner"), TimeHistory(ts, ps));
-  } else {
-    model.add_pressure(mesh.edge_sets.at("inner"), TimeHistory::constant(spec.pressure_pa));
-  }
+  model.add_pressure(mesh.edge_sets.at("inner"),
+                     spec.decay_s > 0 ? TimeHistory::pulse(spec.pressure_pa, 0.0, spec.decay_s)
+                                      : TimeHistory::constant(spec.pressure_pa));
   model.initialize(0.0);
   LinerRun res;
   const auto t0 = std::chrono::steady_clock::now();
