@@ -226,46 +226,59 @@ FemModule::FemModule(const CaseNode& node, Scene& scene) : scene_(scene) {
   try {
     model_->initialize(0.0);
   } catch (const NumericalStop& e) {
-    throw InputError(mn.key_path("shape") + ": the initial mesh is outside the quality limits: " +
-                     e.what());
+    throw InputError(mn.key_path("shape") + ": the initial mesh is outside the quality limits (" +
+                     e.what() + "); make the elements closer to square (elements_through / "
+                     "elements_around) or widen modules.fem.quality");
   }
 }
 
 void FemModule::attach(StepGraph& g) {
   g.add(Stage::kPredict, "fem.predict", {"fem_nodes.force", "fem_nodes.velocity"},
         {"fem_nodes.position", "fem_nodes.velocity", "fem_nodes.coupling_force"},
-        [this](const StepContext& c) { model_->predict(c.t_s, dt_s_); });
+        [this](const StepContext& c) { predict_stage(c.t_s); });
   g.add(Stage::kForces, "fem.elements_and_loads", {"fem_nodes.position", "fem_nodes.velocity"},
         {"fem_elements.state", "fem_elements.force", "fem_nodes.external_force"},
-        [this](const StepContext& c) { model_->compute_forces(c.t_s, dt_s_); });
+        [this](const StepContext&) { model_->compute_forces(sub_t_s_, sub_dt_s_); });
   g.add(Stage::kGather, "fem.gather", {"fem_elements.force"}, {"fem_nodes.force"},
         [this](const StepContext&) { model_->gather_forces(); });
   g.add(Stage::kIntegrate, "fem.integrate",
         {"fem_nodes.force", "fem_nodes.external_force", "fem_nodes.coupling_force"},
         {"fem_nodes.velocity", "fem_nodes.work"},
-        [this](const StepContext& c) { model_->integrate(c.t_s, dt_s_); });
+        [this](const StepContext&) { model_->integrate(sub_t_s_, sub_dt_s_); });
   g.add(Stage::kDiagnostics, "fem.health", {"fem_nodes.position", "fem_elements.state"}, {},
         [this](const StepContext& c) { check_health(c.t_s + dt_s_); });
 }
 
-void FemModule::check_health(double t_s) const {
-  model_->check_health(t_s);
-  // The engine keeps one step for the whole run; the element bound shrinks as elements are
-  // compressed or distorted. Going past the bound itself (not just its safety margin) would be
-  // unstable, so that is a stop with the element named.
-  const double bound = model_->critical_dt_s() / safety_factor_;
-  if (dt_s_ > bound) {
+void FemModule::predict_stage(double t_s) {
+  const double crit = model_->critical_dt_s();
+  const double need = std::ceil(dt_s_ / crit * (1.0 - 1e-12));
+  if (!(need <= kMaxSubsteps)) {
     const std::size_t e = model_->limiting_element();
     double cx = 0, cy = 0;
-    if (e < model_->elements.size()) model_->element_centroid(e, cx, cy);
+    model_->element_centroid(e, cx, cy);
     std::ostringstream os;
     os.precision(6);
-    os << "fem: the stable step fell to " << bound << " s (element " << e << ", centroid (" << cx
-       << ", " << cy << ") m, area " << model_->element_area_m2(e) << " m^2) below the step "
-       << dt_s_ << " s in use at t = " << t_s << " s; rerun with a smaller time.dt_s";
+    os << "fem: the stable step fell to " << crit << " s at t = " << t_s << " s (element " << e
+       << ", centroid (" << cx << ", " << cy << ") m, area " << model_->element_area_m2(e)
+       << " m^2): more than " << kMaxSubsteps << " substeps of the step " << dt_s_ << " s";
     throw NumericalStop(os.str());
   }
+  substeps_ = std::max(1, static_cast<int>(need));
+  max_substeps_ = std::max(max_substeps_, substeps_);
+  sub_dt_s_ = dt_s_ / substeps_;
+  for (int k = 0; k + 1 < substeps_; ++k) {
+    const double t = t_s + k * sub_dt_s_;
+    model_->predict(t, sub_dt_s_, false);
+    model_->compute_forces(t, sub_dt_s_);
+    model_->gather_forces();
+    model_->integrate(t, sub_dt_s_);
+    model_->check_health(t + sub_dt_s_);
+  }
+  sub_t_s_ = t_s + (substeps_ - 1) * sub_dt_s_;
+  model_->predict(sub_t_s_, sub_dt_s_, true);
 }
+
+void FemModule::check_health(double t_s) const { model_->check_health(t_s); }
 
 void FemModule::declare_output(ResultFile& out) {
   for (const char* n : {"kinetic_energy_j", "elastic_energy_j", "plastic_work_j",
@@ -276,6 +289,7 @@ void FemModule::declare_output(ResultFile& out) {
     out.add_series_column("fem.work_" + name + "_j", "J/m");
   out.add_series_column("fem.max_plastic_strain", "1");
   out.add_series_column("fem.critical_dt_s", "s");
+  out.add_series_column("fem.substeps", "1");
 
   const auto& ns = model_->nodes;
   node_frames_ = out.add_frame_set("fem_nodes", ns.size());
@@ -300,8 +314,17 @@ void FemModule::declare_output(ResultFile& out) {
 
 double FemModule::energy_error() const {
   const Energies en = model_->energies();
+  // Scale: the energy passed through the mesh, sum over nodes of |int F . v dt|; a liner that
+  // takes 750 J/m in and hands 750 J/m on to the rock has a net external work near zero, which
+  // would make a poor denominator.
+  const auto& w = model_->nodes.work_ext;
+  const double throughput = ordered_sum(w.size(), [&](std::size_t b, std::size_t e) {
+    double s = 0.0;
+    for (std::size_t n = b; n < e; ++n) s += std::fabs(w[n]);
+    return s;
+  });
   const double stored = en.kinetic + en.elastic + en.plastic + en.hourglass + en.viscous + en.damping;
-  energy_scale_j_ = std::max({energy_scale_j_, std::fabs(en.external_work), stored});
+  energy_scale_j_ = std::max({energy_scale_j_, throughput, stored});
   return energy_scale_j_ > 0 ? en.balance_error() / energy_scale_j_ : 0.0;
 }
 
@@ -315,6 +338,7 @@ void FemModule::sample_series(std::vector<double>& row) {
   const auto& ep = model_->elements.eps_p;
   row.push_back(ep.empty() ? 0.0 : *std::max_element(ep.begin(), ep.end()));
   row.push_back(model_->critical_dt_s());
+  row.push_back(substeps_);
 }
 
 void FemModule::write_frame(ResultFile& out, double t_s) {
@@ -366,6 +390,7 @@ void FemModule::summarize(nlohmann::json& out) const {
   const auto& ep = model_->elements.eps_p;
   out["max_plastic_strain"] = ep.empty() ? 0.0 : *std::max_element(ep.begin(), ep.end());
   out["critical_dt_s"] = model_->critical_dt_s();
+  out["max_substeps"] = max_substeps_;
 }
 
 nlohmann::json FemModule::describe() const {

@@ -30,21 +30,32 @@ class FemModule final : public Module {
   double entities() const override { return static_cast<double>(model_->elements.size()); }
   nlohmann::json describe() const override;
 
-  /// The mesh-health and stability check of the diagnostics stage (t_s: end of the step).
+  /// The predict stage. The module steps with its own stable step: when the engine's step
+  /// exceeds it, the first k - 1 of k equal substeps run here in full (the coupling forces of
+  /// the last engine step held), and the last substep's kick and drift; the later stages then
+  /// finish that substep, so the coupling stage sees the end-of-step geometry.
+  void predict_stage(double t_s);
+  /// The mesh-health check of the diagnostics stage (t_s: end of the step).
   void check_health(double t_s) const;
+  /// Largest number of substeps taken in one engine step so far.
+  int max_substeps() const { return max_substeps_; }
   Model& model() { return *model_; }
   const Model& model() const { return *model_; }
   /// Node sets whose work is reported, with their names.
   const std::vector<std::pair<std::string, std::vector<std::uint32_t>>>& work_sets() const {
     return work_sets_;
   }
-  /// Energy balance error relative to the largest energy seen so far (see sample_series).
+  /// Energy balance error (Energies::balance_error) relative to the largest energy throughput
+  /// seen so far (sum over nodes of the magnitude of their work), see fem_module.cpp.
   double energy_error() const;
 
  private:
   Scene& scene_;
   std::unique_ptr<Model> model_;
   double dt_s_ = 0.0;
+  double sub_t_s_ = 0.0, sub_dt_s_ = 0.0;  // the substep the later stages finish
+  int substeps_ = 1, max_substeps_ = 1;
+  static constexpr int kMaxSubsteps = 100000;
   double safety_factor_ = 0.8;
   std::vector<std::string> material_names_;
   std::vector<std::pair<std::string, std::vector<std::uint32_t>>> work_sets_;

@@ -510,7 +510,7 @@ void Model::compute_forces(double t_s, double dt_s) {
 // residual measures only the element (stress-work) side. A constrained component takes its
 // prescribed value and the reaction R = m (v1 - v0) / h - F is recorded. Support dashpots act
 // with the end velocity v1 (implicit, unconditionally stable) and count as external forces.
-void Model::kick(double t_bc_s, double h, double drift_dt) {
+void Model::kick(double t_bc_s, double h, double drift_dt, bool clear_coupling) {
   for (std::size_t c = 0; c < channels_.size(); ++c) channel_value_[c] = channels_[c](t_bc_s);
   const double alpha = controls_.mass_damping_per_s;
   const double* chan = channel_value_.data();
@@ -564,19 +564,19 @@ void Model::kick(double t_bc_s, double h, double drift_dt) {
           if (drift_dt > 0.0) {
             ns.x[n] += drift_dt * vx1;
             ns.y[n] += drift_dt * vy1;
-            ns.fx_cpl[n] = ns.fy_cpl[n] = 0.0;
+            if (clear_coupling) ns.fx_cpl[n] = ns.fy_cpl[n] = 0.0;
           }
         }
       },
       kNodeGrain);
 }
 
-void Model::predict(double t_s, double dt_s) {
+void Model::predict(double t_s, double dt_s, bool clear_coupling) {
   if (!initialized_) throw std::logic_error("fem: initialize() must be called before stepping");
-  kick(t_s + 0.5 * dt_s, 0.5 * dt_s, dt_s);
+  kick(t_s + 0.5 * dt_s, 0.5 * dt_s, dt_s, clear_coupling);
 }
 
-void Model::integrate(double t_s, double dt_s) { kick(t_s + dt_s, 0.5 * dt_s, 0.0); }
+void Model::integrate(double t_s, double dt_s) { kick(t_s + dt_s, 0.5 * dt_s, 0.0, false); }
 
 double Model::element_area_m2(std::size_t e) const {
   double x[4], y[4];

@@ -107,7 +107,7 @@ class Model {
   std::size_t limiting_element() const;
   /// First half kick with the forces of time t_s and the constraints at t_s + dt_s / 2, then
   /// drift; clears the coupling forces for the coupling stage to fill.
-  void predict(double t_s, double dt_s);
+  void predict(double t_s, double dt_s, bool clear_coupling = true);
   /// Element pass (stresses, per-element forces), module loads at t_s + dt_s: the forces stage.
   void compute_forces(double t_s, double dt_s);
   /// Sums per-element forces per node in fixed order: the gather stage.
@@ -156,7 +156,7 @@ class Model {
   };
   void element_pass(double dt_s);
   void apply_loads(double t_s);
-  void kick(double t_bc_s, double half_dt_s, double drift_dt_s);
+  void kick(double t_bc_s, double half_dt_s, double drift_dt_s, bool clear_coupling);
 
   Mesh mesh_;
   std::vector<Material> materials_;
