@@ -103,8 +103,8 @@ inline double j2_increment(const Material& m, const StrainIncrement& de, Stress&
   const double p = (s.xx + s.yy + s.zz) / 3.0;
   const double sxx = s.xx - p, syy = s.yy - p, szz = s.zz - p, sxy = s.xy;
   const double j2 = 0.5 * (sxx * sxx + syy * syy + szz * szz) + sxy * sxy;
+  if (!(3.0 * j2 > m.yield_stress_pa * m.yield_stress_pa)) return 0.0;
   const double q = std::sqrt(3.0 * j2);
-  if (!(q > m.yield_stress_pa)) return 0.0;
   const double scale = m.yield_stress_pa / q;
   s.xx = p + scale * sxx;
   s.yy = p + scale * syy;

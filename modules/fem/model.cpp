@@ -214,7 +214,7 @@ void Model::element_pass(double dt) {
   const double* VY = nodes.vy.data();
   const std::uint32_t* conn = elements.conn.data();
   const Material* mats = materials_.data();
-    const double c1 = controls_.bulk_viscosity_linear, c0 = controls_.bulk_viscosity_quadratic;
+  const double c1 = controls_.bulk_viscosity_linear, c0 = controls_.bulk_viscosity_quadratic;
   const double prev_dt = last_dt_s_;
   const double cos_min = std::cos(controls_.limits.min_angle_deg * M_PI / 180.0);
   const double cos_max = std::cos(controls_.limits.max_angle_deg * M_PI / 180.0);
@@ -379,14 +379,19 @@ void Model::element_pass(double dt) {
           es.flags[e] = quad_flags(x, y, cos_min, cos_max, aspect2);
           double dt_e = std::numeric_limits<double>::infinity();
           if (g.area > 0.0) {
-            const double len = quad_length(x, y, g.area);
-            const double rho = es.mass[e] / g.area;
-            const double cd = std::sqrt(mat.p_wave_modulus_pa / rho);
-            // With bulk viscosity the bound becomes L / (Q + sqrt(Q^2 + c^2)), Q the viscous
-            // signal speed c1 c + c0 l |ev| (the usual form for artificial viscosity).
-            const double qv =
-                ev_rate < 0.0 ? c1 * cd + c0 * std::sqrt(g.area) * (-ev_rate) : 0.0;
-            dt_e = len / (qv + std::sqrt(qv * qv + cd * cd));
+            // L / c with L = sqrt(2) A / sqrt(d02^2 + d13^2) (quad_length) and c^2 = M A / m,
+            // in one square root: dt = sqrt(2 A m / (M (d02^2 + d13^2))).
+            const double d02 = (x[2] - x[0]) * (x[2] - x[0]) + (y[2] - y[0]) * (y[2] - y[0]);
+            const double d13 = (x[3] - x[1]) * (x[3] - x[1]) + (y[3] - y[1]) * (y[3] - y[1]);
+            dt_e = std::sqrt(2.0 * g.area * es.mass[e] / (mat.p_wave_modulus_pa * (d02 + d13)));
+            if (ev_rate < 0.0) {
+              // With bulk viscosity the bound becomes L / (Q + sqrt(Q^2 + c^2)), Q the viscous
+              // signal speed c1 c + c0 l |ev| (the usual form for artificial viscosity).
+              const double len = quad_length(x, y, g.area);
+              const double cd = std::sqrt(mat.p_wave_modulus_pa * g.area / es.mass[e]);
+              const double qv = c1 * cd + c0 * std::sqrt(g.area) * (-ev_rate);
+              dt_e = len / (qv + std::sqrt(qv * qv + cd * cd));
+            }
           }
           es.dt_stable[e] = dt_e;
         }
@@ -400,7 +405,7 @@ void Model::element_pass(double dt) {
                        ne,
                        [&](std::size_t b, std::size_t e) {
                          double m = std::numeric_limits<double>::infinity();
-                         for (std::size_t i = b; i < e; ++i) m = std::fmin(m, dts[i]);
+                         for (std::size_t i = b; i < e; ++i) m = dts[i] < m ? dts[i] : m;
                          return m;
                        },
                        std::numeric_limits<double>::infinity());
@@ -492,7 +497,7 @@ std::size_t Model::limiting_element() const {
       elements.size(),
       [&](std::size_t b, std::size_t e) {
         double m = std::numeric_limits<double>::infinity();
-        for (std::size_t i = b; i < e; ++i) m = std::fmin(m, dts[i]);
+        for (std::size_t i = b; i < e; ++i) m = dts[i] < m ? dts[i] : m;
         return m;
       },
       std::numeric_limits<double>::infinity());

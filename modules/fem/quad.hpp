@@ -106,9 +106,11 @@ inline QuadQuality quad_quality(const double x[4], const double y[4]) {
   return q;
 }
 
-/// Cheap per-step version of the check (no trigonometry): bit 0 set for a non-positive corner
-/// Jacobian (or non-finite corners), bit 1 for an angle outside the limits, bit 2 for the aspect
-/// ratio. cos_min = cos(min_angle), cos_max = cos(max_angle), aspect2 = max_aspect^2.
+/// Cheap per-step version of the check (no square root, no trigonometry): bit 0 set for a
+/// non-positive corner Jacobian (or non-finite corners), bit 1 for an angle outside the limits,
+/// bit 2 for the aspect ratio. cos_min = cos(min_angle) > 0, cos_max = cos(max_angle) < 0,
+/// aspect2 = max_aspect^2. An angle is too small when cos > cos_min, i.e. for dot > 0 when
+/// dot^2 > cos_min^2 |a|^2 |b|^2; too large when dot < 0 and dot^2 > cos_max^2 |a|^2 |b|^2.
 inline std::uint8_t quad_flags(const double x[4], const double y[4], double cos_min,
                                double cos_max, double aspect2) {
   std::uint8_t flags = 0;
@@ -117,16 +119,16 @@ inline std::uint8_t quad_flags(const double x[4], const double y[4], double cos_
     const int n = (k + 1) & 3;
     len2[k] = (x[n] - x[k]) * (x[n] - x[k]) + (y[n] - y[k]) * (y[n] - y[k]);
   }
+  const double cmin2 = cos_min * cos_min, cmax2 = cos_max * cos_max;
   for (int k = 0; k < 4; ++k) {
     const int n = (k + 1) & 3, p = (k + 3) & 3;
     const double ax = x[n] - x[k], ay = y[n] - y[k];
     const double bx = x[p] - x[k], by = y[p] - y[k];
     const double jac = ax * by - ay * bx;
     if (!(jac > 0.0)) flags |= 1;
-    // cos(angle) = dot / (|a||b|); the angle is out of range when cos > cos_min or cos < cos_max.
     const double dot = ax * bx + ay * by;
-    const double norm = std::sqrt(len2[k] * len2[p]);
-    if (!(dot <= cos_min * norm && dot >= cos_max * norm)) flags |= 2;
+    const double lim = (dot > 0.0 ? cmin2 : cmax2) * (len2[k] * len2[p]);
+    if (!(dot * dot <= lim)) flags |= 2;
   }
   const double lmax = std::fmax(std::fmax(len2[0], len2[1]), std::fmax(len2[2], len2[3]));
   const double lmin = std::fmin(std::fmin(len2[0], len2[1]), std::fmin(len2[2], len2[3]));
