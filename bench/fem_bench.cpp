@@ -53,9 +53,9 @@ void BM_FemStep(benchmark::State& state) {
   model->check_health(t);
   const double elements = static_cast<double>(model->elements.size());
   state.counters["elements"] = elements;
-  // An inverted rate is seconds per count; counting in units of 1e-9 makes it nanoseconds.
-  state.counters["ns_per_element_step"] = benchmark::Counter(
-      1e-9 * elements * static_cast<double>(state.iterations()),
+  // An inverted rate: seconds per element-step (printed with an SI prefix, e.g. 220ns).
+  state.counters["per_element_step"] = benchmark::Counter(
+      elements * static_cast<double>(state.iterations()),
       benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
   state.SetLabel(state.range(0) == 0 ? "liner 4x96" : "ring 50x2000");
 }
@@ -82,8 +82,8 @@ void BM_FemStage(benchmark::State& state) {
     benchmark::ClobberMemory();
   }
   const double elements = static_cast<double>(model->elements.size());
-  state.counters["ns_per_element"] = benchmark::Counter(
-      1e-9 * elements * static_cast<double>(state.iterations()),
+  state.counters["per_element"] = benchmark::Counter(
+      elements * static_cast<double>(state.iterations()),
       benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
   state.SetLabel(stage == 0 ? "elements+loads" : stage == 1 ? "gather" : "kick");
 }

@@ -304,7 +304,7 @@ void Model::element_pass(double dt) {
               // Hourglass stiffness tensor k1 e1 e1 + k2 e2 e2 with k_i = kappa (4/3) E' A
               // sum_I (b_I . e_i)^2, E' = E / (1 - nu^2): for a rectangle and kappa = 1 this is
               // the exact plane-strain energy of the element bent along e_i (the mode's
-              // parasitic shear left out), i.e. the stiffness of Belytschko & Bindeman's (1993)
+              // parasitic shear left out), i.e. the stiffness of Belytschko & Bindeman's (1991)
               // assumed-strain stabilisation. It rotates with the element (objective).
               const double k1 = mat.hourglass_coefficient * mat.hourglass_modulus_pa * gm.area * b11;
               const double k2 = mat.hourglass_coefficient * mat.hourglass_modulus_pa * gm.area * b22;

@@ -278,3 +278,55 @@ TEST(FemElement, SpinningStretchMatchesNonSpinningStretch) {
 
 }  // namespace
 }  // namespace rb::fem
+
+namespace rb::fem {
+namespace {
+
+// FB81's stability bound: the largest frequency of the uniform-strain element with a quarter of
+// its mass at each corner satisfies omega^2 <= 4 c^2 sum b.b, i.e. 2 / omega >= L / c with
+// L = quad_length. Checked against the element's largest eigenvalue (power iteration on the
+// 8 x 8 stiffness A B^T C B) for a square, a 3:1 rectangle and a skewed quad.
+TEST(FemQuad, StableLengthBoundsTheElementFrequency) {
+  const Material m = make_material(MaterialKind::kElastic, 8960.0, 119e9, 0.34);
+  const double quads[3][2][4] = {{{0, 1, 1, 0}, {0, 0, 1, 1}},
+                                 {{0, 3, 3, 0}, {0, 0, 1, 1}},
+                                 {{0, 1, 1.5, 0.2}, {0, 0, 1.3, 0.8}}};
+  for (const auto& q : quads) {
+    const QuadGradient g = quad_gradient(q[0], q[1]);
+    // B rows: eps_xx, eps_yy, gamma_xy; columns (u0, v0, u1, v1, ...).
+    double B[3][8] = {};
+    for (int k = 0; k < 4; ++k) {
+      B[0][2 * k] = g.bx[k];
+      B[1][2 * k + 1] = g.by[k];
+      B[2][2 * k] = g.by[k];
+      B[2][2 * k + 1] = g.bx[k];
+    }
+    const double C[3][3] = {{m.p_wave_modulus_pa, m.lame_lambda_pa, 0},
+                            {m.lame_lambda_pa, m.p_wave_modulus_pa, 0},
+                            {0, 0, m.shear_modulus_pa}};
+    double K[8][8] = {};
+    for (int i = 0; i < 8; ++i)
+      for (int j = 0; j < 8; ++j)
+        for (int a = 0; a < 3; ++a)
+          for (int b = 0; b < 3; ++b) K[i][j] += g.area * B[a][i] * C[a][b] * B[b][j];
+    const double mass = 0.25 * m.density_kg_per_m3 * g.area;
+    double v[8] = {1, -0.3, 0.7, 0.2, -0.5, 0.9, 0.1, -0.8}, lambda = 0;
+    for (int it = 0; it < 500; ++it) {
+      double w[8] = {};
+      for (int i = 0; i < 8; ++i)
+        for (int j = 0; j < 8; ++j) w[i] += K[i][j] * v[j] / mass;
+      double n = 0;
+      for (double x : w) n += x * x;
+      n = std::sqrt(n);
+      lambda = n;
+      for (int i = 0; i < 8; ++i) v[i] = w[i] / n;
+    }
+    const double dt_exact = 2.0 / std::sqrt(lambda);
+    const double dt_bound = quad_length(q[0], q[1], g.area) / m.dilatational_speed_m_per_s();
+    EXPECT_LE(dt_bound, dt_exact * (1 + 1e-9));
+    EXPECT_GT(dt_bound, 0.7 * dt_exact);  // and not needlessly small (measured 0.87-0.97)
+  }
+}
+
+}  // namespace
+}  // namespace rb::fem
