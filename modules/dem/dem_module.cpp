@@ -922,6 +922,7 @@ nlohmann::json DemModule::describe() const {
   j["coordination_number"] = disks_.size() ? 2.0 * bonded_contacts() / disks_.size() : 0.0;
   j["solid_fraction"] = packing_stats_.solid_fraction;
   j["max_overlap_m"] = packing_stats_.max_overlap_m;
+  j["fabric_anisotropy"] = packing_stats_.fabric_anisotropy;
   j["packing_seconds"] = packing_stats_.seconds;
   j["packing_from_cache"] = packing_stats_.from_cache;
   j["residual_mean_stress_pa"] = mean_contact_stress_pa();

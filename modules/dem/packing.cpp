@@ -18,7 +18,7 @@
 namespace rb::dem {
 namespace {
 
-constexpr int kAlgorithmVersion = 1;  // bump when the generator changes its output
+constexpr int kAlgorithmVersion = 2;  // bump when the generator changes its output
 
 // Uniform radii from a standardised engine (mt19937_64's output sequence is fixed by the C++
 // standard; the distributions of the library are not), so packings are the same everywhere.
@@ -149,13 +149,27 @@ Packing generate_packing(const PackingParams& p) {
   const double tol = 1e-12 * p.radius_min_m;
   double r = radii.next();
   std::vector<std::int32_t> hits;
+  // The disk to grow from is drawn among the kChoice front disks nearest the centre. Always
+  // taking the nearest one makes the front sweep round in a spiral and leaves a spiral seam of
+  // missing bonds that cracks then follow; the random choice breaks it up into short,
+  // randomly oriented seams while the front stays round.
+  constexpr int kChoice = 12;
+  std::mt19937_64 chooser(p.seed ^ 0x9e3779b97f4a7c15ull);
+  std::vector<Entry> cand;
   while (!front_queue.empty()) {
-    const auto [dist, a] = front_queue.top();
-    if (!in_front[a]) {
+    cand.clear();
+    while (!front_queue.empty() && static_cast<int>(cand.size()) < kChoice) {
+      const Entry e = front_queue.top();
       front_queue.pop();
-      continue;
+      if (in_front[e.second]) cand.push_back(e);
     }
-    if (dist > extent) break;  // the whole front lies outside the region to fill
+    if (cand.empty()) break;
+    const Entry pick = cand[chooser() % cand.size()];
+    for (const auto& e : cand) front_queue.push(e);
+    const double dist = pick.first;
+    const std::int32_t a = pick.second;
+    if (cand.front().first > extent) break;  // the whole front lies outside the region to fill
+    if (dist > extent) continue;
     const std::int32_t b = nxt[a];
     const double dx = px[b] - px[a], dy = py[b] - py[a];
     const double d = std::hypot(dx, dy);
@@ -168,7 +182,6 @@ Packing generate_packing(const PackingParams& p) {
         in_front[a] = 0;
         nxt[prv[a]] = b;
         prv[b] = prv[a];
-        front_queue.pop();
       }
       r = radii.next();
       continue;
@@ -230,7 +243,6 @@ Packing generate_packing(const PackingParams& p) {
         in_front[a] = 0;
         nxt[prv[a]] = b;
         prv[b] = prv[a];
-        front_queue.pop();
       }
       r = radii.next();
     }
@@ -256,12 +268,24 @@ PackingStats packing_stats(const Packing& pk, const SpecimenShape& s) {
   }
   st.solid_fraction = area / specimen_area(s);
   st.mean_radius_m = pk.size() ? rsum / pk.size() : 0.0;
-  const PairList pairs = find_pairs(pk.x, pk.y, pk.r, 0.0);
+  const PairList pairs = find_pairs(pk.x, pk.y, pk.r, 1e-9);
+  double fxx = 0, fxy = 0, fyy = 0;
+  std::size_t touching = 0;
   for (std::size_t k = 0; k < pairs.size(); ++k) {
     const auto a = pairs.i[k], b = pairs.j[k];
-    const double ov = pk.r[a] + pk.r[b] - std::hypot(pk.x[b] - pk.x[a], pk.y[b] - pk.y[a]);
+    const double dx = pk.x[b] - pk.x[a], dy = pk.y[b] - pk.y[a], d = std::hypot(dx, dy);
+    const double ov = pk.r[a] + pk.r[b] - d;
     st.max_overlap_m = std::max(st.max_overlap_m, ov);
+    if (ov >= -1e-9) {
+      ++touching;
+      fxx += dx * dx / (d * d);
+      fxy += dx * dy / (d * d);
+      fyy += dy * dy / (d * d);
+    }
   }
+  st.coordination = pk.size() ? 2.0 * static_cast<double>(touching) / pk.size() : 0.0;
+  const double tr = fxx + fyy, diff = std::sqrt((fxx - fyy) * (fxx - fyy) + 4 * fxy * fxy);
+  st.fabric_anisotropy = tr > 0 ? diff / tr : 0.0;
   return st;
 }
 

@@ -38,6 +38,8 @@ struct PackingStats {
   double solid_fraction = 0.0;  // disk area / specimen area
   double max_overlap_m = 0.0;   // largest overlap of any pair (0 for an exact front)
   double mean_radius_m = 0.0;
+  double coordination = 0.0;       // touching pairs (gap <= 1e-9 m) per disk, times 2
+  double fabric_anisotropy = 0.0;  // (l1 - l2)/(l1 + l2) of sum n(x)n over touching pairs; 0: isotropic
   double seconds = 0.0;         // generation time (0 when read from the cache)
   bool from_cache = false;
 };
