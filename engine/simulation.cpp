@@ -210,7 +210,7 @@ nlohmann::json Simulation::run(const std::filesystem::path& out_dir, int threads
   } catch (const NumericalStop& e) {
     status = "numerical_stop";
     message = e.what();
-    spdlog::error("numerical stop at t = {}: {}", human_time(step * time_.dt_s), message);
+    spdlog::error("numerical stop in step {}: {}", step, message);
     sample(step);
     frame(step);
   }

@@ -586,11 +586,15 @@ void DemModule::kick(double dt) {
       const double dfx = alpha * std::abs(FX[d]) * sgn(VX[d]);
       const double dfy = alpha * std::abs(FY[d]) * sgn(VY[d]);
       const double dtq = alpha * std::abs(T[d]) * sgn(W[d]);
-      work[d] = (dfx * VX[d] + dfy * VY[d] + dtq * W[d]) * dt;
-      const double im = dt / M[d];
+      const double im = dt / M[d], ii = dt / I[d];
+      // Energy the damping force takes out of this kick: the kinetic energy the undamped kick
+      // would have given minus what the damped one gives.
+      const double ux = VX[d] + FX[d] * im, uy = VY[d] + FY[d] * im, uw = W[d] + T[d] * ii;
       VX[d] += (FX[d] - dfx) * im;
       VY[d] += (FY[d] - dfy) * im;
-      W[d] += (T[d] - dtq) * dt / I[d];
+      W[d] += (T[d] - dtq) * ii;
+      work[d] = 0.5 * M[d] * (ux * ux + uy * uy - VX[d] * VX[d] - VY[d] * VY[d]) +
+                0.5 * I[d] * (uw * uw - W[d] * W[d]);
     }
   });
   dissipated_j_ += ordered_sum(n, [&](std::size_t b, std::size_t e) {
@@ -719,20 +723,41 @@ void DemModule::check_health(double t_s) {
     return m;
   });
   constexpr double kSpeedLimit = 1e5;  // m/s: far beyond any physical disk speed here
-  if (worst > kSpeedLimit * kSpeedLimit) {
+  // Energy: kinetic + strain + dissipated may exceed the initial energy plus the work of the
+  // loads only by the integration error (< 1 % in stable runs); an unstable step makes it grow
+  // without bound.
+  constexpr double kEnergyLimit = 0.2;
+  // The scale has a floor (a thousandth of the energy of one bond per disk at its strength) so
+  // that round-off of a system nearly at rest is not taken for a blow-up.
+  const auto& rock = materials_[0];
+  const double floor_j = 1e-3 * static_cast<double>(n) * 0.5 * rock.nb_n_per_m *
+                         rock.nb_n_per_m / rock.kn_pa;
+  const double total = kinetic_energy() + strain_energy() + dissipated_j_;
+  const double energy_err = (total - initial_energy_j_ - external_work_j_) /
+                            std::max({initial_energy_j_, external_work_j_, total, floor_j});
+  const bool energy_bad = !(energy_err < kEnergyLimit);
+  if (worst > kSpeedLimit * kSpeedLimit || energy_bad) {
+    // Name the fastest disk (the first non-finite one if any).
     std::size_t bad = 0;
+    double fastest = -1;
     for (std::size_t d = 0; d < n; ++d) {
       const double v2 = disks_.vx[d] * disks_.vx[d] + disks_.vy[d] * disks_.vy[d];
-      if (!(v2 <= kSpeedLimit * kSpeedLimit)) {
+      if (!std::isfinite(v2) || !std::isfinite(disks_.x[d])) {
         bad = d;
         break;
+      }
+      if (v2 > fastest) {
+        fastest = v2;
+        bad = d;
       }
     }
     std::ostringstream os;
     os.precision(4);
     os << "dem: disk " << disks_.id[bad] << " at (" << disks_.x[bad] << ", " << disks_.y[bad]
        << ") m has speed " << std::hypot(disks_.vx[bad], disks_.vy[bad]) << " m/s at t = " << t_s
-       << " s: the integration is unstable; lower time.dt_s or use \"auto\"";
+       << " s";
+    if (energy_bad) os << " and the energy balance is off by " << 100 * energy_err << " %";
+    os << ": the integration is unstable; lower time.dt_s or use \"auto\"";
     throw NumericalStop(os.str());
   }
 }

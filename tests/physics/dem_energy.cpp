@@ -69,3 +69,25 @@ TEST(DemEnergy, PaperSpecimenAtRestKeepsEveryBondFor20us) {
   EXPECT_LT(m.kinetic_energy(), 1e-12);
   EXPECT_LT(std::abs(m.mean_contact_stress_pa()), 1.0);
 }
+
+TEST(DemEnergy, LocalDampingWorkIsBookedAsDissipation) {
+  // With local damping the energy leaves the system; what leaves must show up as dissipated.
+  nlohmann::json dem = {
+      {"specimen", rb::test::disc_specimen(0.03, 0.0, 3)},
+      {"density_kg_per_m3", 2661},
+      {"contact", rb::test::rock_contact(1e6)},
+      {"local_damping", 0.2},
+      {"loading",
+       {{"initial_velocity",
+         {{{"region", {{"shape", "annulus"}, {"center_m", {0, 0}}, {"outer_radius_m", 0.004}}},
+           {"radial_velocity_m_per_s", 2.0}}}}}}};
+  Stepper s(rb::test::dem_case(dem, 1.0));
+  auto& m = s.dem();
+  const double e0 = m.kinetic_energy() + m.strain_energy();
+  s.step(5000);
+  const double mech = m.kinetic_energy() + m.strain_energy();
+  EXPECT_LT(mech, 0.5 * e0) << "damping must remove energy";
+  const double err = std::abs(mech + m.dissipated_energy() - e0) / e0;
+  std::printf("damping: mechanical energy %.3f of E0, balance error %.2e\n", mech / e0, err);
+  EXPECT_LT(err, 0.01);
+}
