@@ -79,7 +79,7 @@ PairList collect(std::size_t na, Query&& query) {
           for (std::size_t a = b * kBlock; a < std::min(na, (b + 1) * kBlock); ++a) {
             js.clear();
             query(a, js);
-            std::sort(js.begin(), js.end());
+            if (!std::is_sorted(js.begin(), js.end())) std::sort(js.begin(), js.end());
             for (auto j : js) {
               p.i.push_back(static_cast<std::uint32_t>(a));
               p.j.push_back(j);
@@ -113,18 +113,21 @@ PairList find_pairs(std::span<const double> x, std::span<const double> y,
   cells.build(x, y, std::max(2.0 * rmax + pad, 1e-300), lx, ly, hx, hy);
   return collect(n, [&](std::size_t a, std::vector<std::uint32_t>& js) {
     const std::int64_t cx = cells.cx(x[a]), cy = cells.cy(y[a]);
+    const std::int64_t gx0 = std::max<std::int64_t>(cx - 1, 0);
+    const std::int64_t gx1 = std::min(cx + 1, cells.nx - 1);
+    const double xa = x[a], ya = y[a], ra = reach[a] + pad;
     for (std::int64_t gy = std::max<std::int64_t>(cy - 1, 0);
-         gy <= std::min(cy + 1, cells.ny - 1); ++gy)
-      for (std::int64_t gx = std::max<std::int64_t>(cx - 1, 0);
-           gx <= std::min(cx + 1, cells.nx - 1); ++gx) {
-        const auto c = static_cast<std::size_t>(gx + cells.nx * gy);
-        for (std::uint32_t s = cells.start[c]; s < cells.start[c + 1]; ++s) {
-          const std::uint32_t b = cells.items[s];
-          if (b <= a) continue;
-          const double dx = x[b] - x[a], dy = y[b] - y[a], cut = reach[a] + reach[b] + pad;
-          if (dx * dx + dy * dy < cut * cut) js.push_back(b);
-        }
+         gy <= std::min(cy + 1, cells.ny - 1); ++gy) {
+      // The three cells of a row are adjacent in the cell order: one contiguous run of items.
+      const std::uint32_t s0 = cells.start[static_cast<std::size_t>(gx0 + cells.nx * gy)];
+      const std::uint32_t s1 = cells.start[static_cast<std::size_t>(gx1 + cells.nx * gy) + 1];
+      for (std::uint32_t s = s0; s < s1; ++s) {
+        const std::uint32_t b = cells.items[s];
+        if (b <= a) continue;
+        const double dx = x[b] - xa, dy = y[b] - ya, cut = ra + reach[b];
+        if (dx * dx + dy * dy < cut * cut) js.push_back(b);
       }
+    }
   });
 }
 

@@ -86,6 +86,9 @@ struct ContactStore {
   void resize(std::size_t n) {
     visit_fields([n](auto, auto& f) { f.resize(n); });
   }
+  void reserve(std::size_t n) {
+    visit_fields([n](auto, auto& f) { f.reserve(n); });
+  }
 };
 
 }  // namespace rb

@@ -50,7 +50,9 @@ DemModule::DemModule(const CaseNode& node, Scene& scene)
   build_specimen(node.object("specimen"));
   double rmin = disks_.radius_m.empty() ? 0 : disks_.radius_m[0];
   for (double r : disks_.radius_m) rmin = std::min(rmin, r);
-  skin_m_ = node.number_or("neighbour_skin_m", 0.2 * rmin, positive());
+  // Half the smallest radius: measured fastest on the cracking Ø144 mm case (0.2 r_min: 108
+  // rebuilds in 60 us and 5.4 s; 0.5 r_min: 43 and 4.4 s; 1.0 r_min: 21 and 4.6 s, one thread).
+  skin_m_ = node.number_or("neighbour_skin_m", 0.5 * rmin, positive());
   read_loading(node.object_opt("loading") ? node.object("loading") : node);
 
   // Stable step of the disk springs: sqrt(m/k) for the lightest disk and the stiffest spring
@@ -344,7 +346,7 @@ void DemModule::rebuild_neighbours(bool reorder) {
   // contacts are kept even beyond the cutoff so that no bond is ever lost silently.
   ContactStore merged;
   const std::size_t old_n = contacts_.size();
-  merged.resize(0);
+  merged.reserve(cand.size() + old_n / 8);
   auto push_old = [&](std::size_t c) {
     merged.i.push_back(contacts_.i[c]);
     merged.j.push_back(contacts_.j[c]);
