@@ -6,7 +6,6 @@
 //   BM_FemLame/<through>, BM_FemCollapse/<through>, BM_FemWave/<elements>: the verification
 //     problems at increasing resolution, reporting the error next to the cost (one iteration).
 #include <benchmark/benchmark.h>
-
 #include <tbb/global_control.h>
 
 #include <cmath>
@@ -28,7 +27,8 @@ std::unique_ptr<Model> make_ring(int which) {
   ring.elements_around = which == 0 ? 96 : 2000;
   const Mesh mesh = rb::fem::make_ring(ring);
   auto m = std::make_unique<Model>(
-      mesh, std::vector<Material>{make_material(MaterialKind::kJ2Plastic, 8960.0, 119e9, 0.34, 440e6)});
+      mesh,
+      std::vector<Material>{make_material(MaterialKind::kJ2Plastic, 8960.0, 119e9, 0.34, 440e6)});
   m->add_pressure(mesh.edge_sets.at("inner"), TimeHistory::constant(1e9));
   m->add_support(mesh.edge_sets.at("outer"), 1.11e13, 1.05e7);
   m->initialize(0.0);
@@ -54,9 +54,9 @@ void BM_FemStep(benchmark::State& state) {
   const double elements = static_cast<double>(model->elements.size());
   state.counters["elements"] = elements;
   // An inverted rate: seconds per element-step (printed with an SI prefix, e.g. 220ns).
-  state.counters["per_element_step"] = benchmark::Counter(
-      elements * static_cast<double>(state.iterations()),
-      benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  state.counters["per_element_step"] =
+      benchmark::Counter(elements * static_cast<double>(state.iterations()),
+                         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
   state.SetLabel(state.range(0) == 0 ? "liner 4x96" : "ring 50x2000");
 }
 BENCHMARK(BM_FemStep)
@@ -82,9 +82,9 @@ void BM_FemStage(benchmark::State& state) {
     benchmark::ClobberMemory();
   }
   const double elements = static_cast<double>(model->elements.size());
-  state.counters["per_element"] = benchmark::Counter(
-      elements * static_cast<double>(state.iterations()),
-      benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  state.counters["per_element"] =
+      benchmark::Counter(elements * static_cast<double>(state.iterations()),
+                         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
   state.SetLabel(stage == 0 ? "elements+loads" : stage == 1 ? "gather" : "kick");
 }
 BENCHMARK(BM_FemStage)
@@ -102,14 +102,21 @@ void BM_FemLame(benchmark::State& state) {
   state.counters["hoop_error_pct"] = 100 * r.hoop_error;
   state.counters["ns_per_element_step"] = 1e9 * r.seconds / (r.elements * double(r.steps));
 }
-BENCHMARK(BM_FemLame)->Arg(4)->Arg(8)->Arg(16)->Arg(32)->Iterations(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_FemLame)
+    ->Arg(4)
+    ->Arg(8)
+    ->Arg(16)
+    ->Arg(32)
+    ->Iterations(1)
+    ->Unit(benchmark::kMillisecond);
 
 void BM_FemCollapse(benchmark::State& state) {
   std::vector<verification::CollapseSample> s;
   for (auto _ : state) s = verification::thick_cylinder_collapse(static_cast<int>(state.range(0)));
   double worst = 0.0;
   for (const auto& v : s)
-    if (v.inner_strain >= 0.008) worst = std::fmax(worst, std::fabs(v.pressure_pa / v.limit_pa - 1));
+    if (v.inner_strain >= 0.008)
+      worst = std::fmax(worst, std::fabs(v.pressure_pa / v.limit_pa - 1));
   state.counters["limit_pressure_error_pct"] = 100 * worst;
 }
 BENCHMARK(BM_FemCollapse)->Arg(8)->Arg(16)->Arg(32)->Iterations(1)->Unit(benchmark::kMillisecond);

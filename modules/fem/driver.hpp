@@ -19,8 +19,10 @@ double run(Model& model, double t_s, double t_end_s, Observe&& observe,
     double dt = std::min(model.critical_dt_s(), max_dt_s);
     // Avoid a sliver of a last step: split the remainder evenly when it is under two steps.
     const double left = t_end_s - t_s;
-    if (left <= dt) dt = left;
-    else if (left < 2.0 * dt) dt = 0.5 * left;
+    if (left <= dt)
+      dt = left;
+    else if (left < 2.0 * dt)
+      dt = 0.5 * left;
     model.step(t_s, dt);
     t_s = (left <= dt) ? t_end_s : t_s + dt;
     model.check_health(t_s);
@@ -31,7 +33,8 @@ double run(Model& model, double t_s, double t_end_s, Observe&& observe,
 
 inline double run(Model& model, double t_s, double t_end_s,
                   double max_dt_s = std::numeric_limits<double>::infinity()) {
-  return run(model, t_s, t_end_s, [](double, std::int64_t) {}, max_dt_s);
+  return run(
+      model, t_s, t_end_s, [](double, std::int64_t) {}, max_dt_s);
 }
 
 }  // namespace rb::fem

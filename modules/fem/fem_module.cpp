@@ -120,7 +120,8 @@ FemModule::FemModule(const CaseNode& node, Scene& scene) : scene_(scene) {
   } else {
     const auto lo = mn.numbers("min_m", 2, any_number());
     const auto hi = mn.numbers("max_m", 2, any_number());
-    if (!(hi[0] > lo[0] && hi[1] > lo[1])) mn.fail("max_m", "must exceed min_m in both coordinates");
+    if (!(hi[0] > lo[0] && hi[1] > lo[1]))
+      mn.fail("max_m", "must exceed min_m in both coordinates");
     RectangleSpec s;
     s.x0_m = lo[0];
     s.y0_m = lo[1];
@@ -151,12 +152,13 @@ FemModule::FemModule(const CaseNode& node, Scene& scene) : scene_(scene) {
   controls.safety_factor = safety_factor_;
   if (auto q = node.object_opt("quality")) {
     controls.limits.min_angle_deg = q->number_or("min_angle_deg", 10.0, {0.0, 90.0, false, true});
-    controls.limits.max_angle_deg = q->number_or("max_angle_deg", 170.0, {90.0, 180.0, true, false});
+    controls.limits.max_angle_deg =
+        q->number_or("max_angle_deg", 170.0, {90.0, 180.0, true, false});
     controls.limits.max_aspect = q->number_or("max_aspect", 20.0, at_least(1.0));
   }
 
-  model_ = std::make_unique<Model>(mesh, materials, controls, &scene_.fem_nodes,
-                                   &scene_.fem_elements);
+  model_ =
+      std::make_unique<Model>(mesh, materials, controls, &scene_.fem_nodes, &scene_.fem_elements);
 
   // Loads and constraints.
   if (node.has("pressure"))
@@ -171,10 +173,10 @@ FemModule::FemModule(const CaseNode& node, Scene& scene) : scene_(scene) {
       if (auto m = s.object_opt("medium")) {
         // Granite-like surroundings: the dashpot of its P-wave impedance and the static spring
         // 2 mu / a of a cylindrical cavity of radius a.
-        const Material med = make_material(MaterialKind::kElastic,
-                                           m->number("density_kg_per_m3", positive()),
-                                           m->number("youngs_modulus_pa", positive()),
-                                           m->number("poisson_ratio", {-1.0, 0.5, true, true}));
+        const Material med =
+            make_material(MaterialKind::kElastic, m->number("density_kg_per_m3", positive()),
+                          m->number("youngs_modulus_pa", positive()),
+                          m->number("poisson_ratio", {-1.0, 0.5, true, true}));
         const double a = m->number("cavity_radius_m", positive());
         k = 2.0 * med.shear_modulus_pa / a;
         c = med.density_kg_per_m3 * med.dilatational_speed_m_per_s();
@@ -195,7 +197,9 @@ FemModule::FemModule(const CaseNode& node, Scene& scene) : scene_(scene) {
         cx = c[0];
         cy = c[1];
       }
-      const Direction d = dir == "x" ? Direction::kX : dir == "y" ? Direction::kY : Direction::kRadial;
+      const Direction d = dir == "x"   ? Direction::kX
+                          : dir == "y" ? Direction::kY
+                                       : Direction::kRadial;
       try {
         model_->prescribe_velocity(mesh.node_sets.at(set), d,
                                    read_history(v.object("history"), "m_per_s"), cx, cy);
@@ -217,7 +221,8 @@ FemModule::FemModule(const CaseNode& node, Scene& scene) : scene_(scene) {
     if (!raw.is_array()) node.fail("work_sets", "must be an array of node set names");
     for (const auto& item : raw) {
       if (!item.is_string() || !mesh.node_sets.count(item.get<std::string>()))
-        node.fail("work_sets", "unknown node set " + item.dump() + "; available: " + list(node_sets));
+        node.fail("work_sets",
+                  "unknown node set " + item.dump() + "; available: " + list(node_sets));
       chosen.push_back(item.get<std::string>());
     }
   }
@@ -227,7 +232,8 @@ FemModule::FemModule(const CaseNode& node, Scene& scene) : scene_(scene) {
     model_->initialize(0.0);
   } catch (const NumericalStop& e) {
     throw InputError(mn.key_path("shape") + ": the initial mesh is outside the quality limits (" +
-                     e.what() + "); make the elements closer to square (elements_through / "
+                     e.what() +
+                     "); make the elements closer to square (elements_through / "
                      "elements_around) or widen modules.fem.quality");
   }
 }
@@ -278,7 +284,9 @@ void FemModule::predict_stage(double t_s) {
   model_->predict(sub_t_s_, sub_dt_s_, true);
 }
 
-void FemModule::check_health(double t_s) const { model_->check_health(t_s); }
+void FemModule::check_health(double t_s) const {
+  model_->check_health(t_s);
+}
 
 void FemModule::declare_output(ResultFile& out) {
   for (const char* n : {"kinetic_energy_j", "elastic_energy_j", "plastic_work_j",
@@ -293,15 +301,25 @@ void FemModule::declare_output(ResultFile& out) {
 
   const auto& ns = model_->nodes;
   node_frames_ = out.add_frame_set("fem_nodes", ns.size());
-  for (const auto& [n, u] : std::vector<std::pair<std::string, std::string>>{
-           {"x_m", "m"}, {"y_m", "m"}, {"vx_m_per_s", "m/s"}, {"vy_m_per_s", "m/s"},
-           {"fx_coupling_n_per_m", "N/m"}, {"fy_coupling_n_per_m", "N/m"}})
+  for (const auto& [n, u] :
+       std::vector<std::pair<std::string, std::string>>{{"x_m", "m"},
+                                                        {"y_m", "m"},
+                                                        {"vx_m_per_s", "m/s"},
+                                                        {"vy_m_per_s", "m/s"},
+                                                        {"fx_coupling_n_per_m", "N/m"},
+                                                        {"fy_coupling_n_per_m", "N/m"}})
     out.add_frame_field(node_frames_, n, u);
   out.set_frame_geometry(node_frames_, "x_m", "y_m");
   element_frames_ = out.add_frame_set("fem_elements", model_->elements.size());
-  for (const auto& [n, u] : std::vector<std::pair<std::string, std::string>>{
-           {"x_m", "m"}, {"y_m", "m"}, {"sxx_pa", "Pa"}, {"syy_pa", "Pa"}, {"sxy_pa", "Pa"},
-           {"szz_pa", "Pa"}, {"von_mises_pa", "Pa"}, {"plastic_strain", "1"}})
+  for (const auto& [n, u] :
+       std::vector<std::pair<std::string, std::string>>{{"x_m", "m"},
+                                                        {"y_m", "m"},
+                                                        {"sxx_pa", "Pa"},
+                                                        {"syy_pa", "Pa"},
+                                                        {"sxy_pa", "Pa"},
+                                                        {"szz_pa", "Pa"},
+                                                        {"von_mises_pa", "Pa"},
+                                                        {"plastic_strain", "1"}})
     out.add_frame_field(element_frames_, n, u);
   out.set_frame_geometry(element_frames_, "x_m", "y_m");
   const auto& conn = model_->elements.conn;
@@ -323,15 +341,16 @@ double FemModule::energy_error() const {
     for (std::size_t n = b; n < e; ++n) s += std::fabs(w[n]);
     return s;
   });
-  const double stored = en.kinetic + en.elastic + en.plastic + en.hourglass + en.viscous + en.damping;
+  const double stored =
+      en.kinetic + en.elastic + en.plastic + en.hourglass + en.viscous + en.damping;
   energy_scale_j_ = std::max({energy_scale_j_, throughput, stored});
   return energy_scale_j_ > 0 ? en.balance_error() / energy_scale_j_ : 0.0;
 }
 
 void FemModule::sample_series(std::vector<double>& row) {
   const Energies en = model_->energies();
-  for (double v : {en.kinetic, en.elastic, en.plastic, en.hourglass, en.viscous, en.damping,
-                   en.external_work})
+  for (double v :
+       {en.kinetic, en.elastic, en.plastic, en.hourglass, en.viscous, en.damping, en.external_work})
     row.push_back(v);
   row.push_back(energy_error());
   for (const auto& [name, set] : work_sets_) row.push_back(model_->work_j(set));
@@ -344,8 +363,7 @@ void FemModule::sample_series(std::vector<double>& row) {
 void FemModule::write_frame(ResultFile& out, double t_s) {
   const auto& ns = model_->nodes;
   const std::size_t nn = ns.size();
-  out.append_frame(node_frames_, t_s,
-                   {ns.x, ns.y, ns.vx, ns.vy, ns.fx_cpl, ns.fy_cpl});
+  out.append_frame(node_frames_, t_s, {ns.x, ns.y, ns.vx, ns.vy, ns.fx_cpl, ns.fy_cpl});
   const auto& es = model_->elements;
   const std::size_t ne = es.size();
   frame_buffer_.assign(8 * ne, 0.0);

@@ -32,13 +32,15 @@ struct Material {
   /// 0.1).
   double hourglass_coefficient = 1.0;
   // Derived moduli (filled by make_material).
-  double shear_modulus_pa = 0.0;   // mu = E / (2 (1 + nu))
-  double lame_lambda_pa = 0.0;     // lambda = E nu / ((1 + nu)(1 - 2 nu))
-  double bulk_modulus_pa = 0.0;    // K = lambda + 2 mu / 3
-  double p_wave_modulus_pa = 0.0;  // M = lambda + 2 mu: dilatational speed c = sqrt(M / rho)
+  double shear_modulus_pa = 0.0;      // mu = E / (2 (1 + nu))
+  double lame_lambda_pa = 0.0;        // lambda = E nu / ((1 + nu)(1 - 2 nu))
+  double bulk_modulus_pa = 0.0;       // K = lambda + 2 mu / 3
+  double p_wave_modulus_pa = 0.0;     // M = lambda + 2 mu: dilatational speed c = sqrt(M / rho)
   double hourglass_modulus_pa = 0.0;  // (4/3) E / (1 - nu^2): plane-strain bending, see model.cpp
 
-  double dilatational_speed_m_per_s() const { return std::sqrt(p_wave_modulus_pa / density_kg_per_m3); }
+  double dilatational_speed_m_per_s() const {
+    return std::sqrt(p_wave_modulus_pa / density_kg_per_m3);
+  }
 };
 
 /// Validates and completes a material. Throws std::invalid_argument naming the bad parameter.

@@ -72,8 +72,8 @@ Mesh make_ring(const RingSpec& s) {
     auto& start_e = m.edge_sets["start"];
     auto& end_e = m.edge_sets["end"];
     for (int i = 0; i < nr; ++i) {
-      start_e.push_back({node(i, 0), node(i + 1, 0)});      // corner 0 -> 1
-      end_e.push_back({node(i + 1, nt), node(i, nt)});      // corner 2 -> 3
+      start_e.push_back({node(i, 0), node(i + 1, 0)});  // corner 0 -> 1
+      end_e.push_back({node(i + 1, nt), node(i, nt)});  // corner 2 -> 3
     }
   }
   return m;

@@ -15,9 +15,9 @@ namespace rb::fem {
 using Segment = std::array<std::uint32_t, 2>;
 
 struct Mesh {
-  std::vector<double> x_m, y_m;               // node positions
-  std::vector<std::uint32_t> conn;            // 4 node indices per element, counter-clockwise
-  std::vector<std::uint16_t> material;        // material index per element
+  std::vector<double> x_m, y_m;         // node positions
+  std::vector<std::uint32_t> conn;      // 4 node indices per element, counter-clockwise
+  std::vector<std::uint16_t> material;  // material index per element
   std::map<std::string, std::vector<std::uint32_t>> node_sets;  // ordered: deterministic
   std::map<std::string, std::vector<Segment>> edge_sets;
 

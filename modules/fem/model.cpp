@@ -43,15 +43,15 @@ Model::Model(const Mesh& mesh, std::vector<Material> materials, Controls control
                                   std::to_string(materials_.size()) + " are defined");
     for (int k = 0; k < 4; ++k)
       if (mesh.conn[4 * e + k] >= nn)
-        throw std::invalid_argument("fem mesh: element " + std::to_string(e) +
-                                    " refers to node " + std::to_string(mesh.conn[4 * e + k]) +
-                                    " of " + std::to_string(nn));
+        throw std::invalid_argument("fem mesh: element " + std::to_string(e) + " refers to node " +
+                                    std::to_string(mesh.conn[4 * e + k]) + " of " +
+                                    std::to_string(nn));
   }
   if (!(controls_.safety_factor > 0.0 && controls_.safety_factor <= 1.0))
     throw std::invalid_argument("fem: safety_factor must be in (0, 1], got " +
                                 std::to_string(controls_.safety_factor));
-  if (!(controls_.bulk_viscosity_linear >= 0.0 &&
-        controls_.bulk_viscosity_quadratic >= 0.0 && controls_.mass_damping_per_s >= 0.0))
+  if (!(controls_.bulk_viscosity_linear >= 0.0 && controls_.bulk_viscosity_quadratic >= 0.0 &&
+        controls_.mass_damping_per_s >= 0.0))
     throw std::invalid_argument("fem: bulk viscosity and damping coefficients must be >= 0");
   const auto& lim = controls_.limits;
   if (!(lim.min_angle_deg >= 0.0 && lim.min_angle_deg < 90.0 && lim.max_angle_deg > 90.0 &&
@@ -65,16 +65,15 @@ Model::Model(const Mesh& mesh, std::vector<Material> materials, Controls control
   nodes.x0 = mesh.x_m;
   nodes.y0 = mesh.y_m;
   for (auto* v : {&nodes.vx, &nodes.vy, &nodes.mass, &nodes.fx_int, &nodes.fy_int, &nodes.fx_ext,
-                  &nodes.fy_ext, &nodes.fx_cpl, &nodes.fy_cpl, &nodes.fx_rct, &nodes.fy_rct, &nodes.work_ext, &nodes.work_int,
-                  &nodes.work_damp})
+                  &nodes.fy_ext, &nodes.fx_cpl, &nodes.fy_cpl, &nodes.fx_rct, &nodes.fy_rct,
+                  &nodes.work_ext, &nodes.work_int, &nodes.work_damp})
     v->assign(nn, 0.0);
   elements.conn = mesh.conn;
   elements.material = mesh.material;
   for (auto* v : {&elements.sxx, &elements.syy, &elements.sxy, &elements.szz, &elements.eps_p,
                   &elements.hg_qx, &elements.hg_qy, &elements.mass, &elements.e_stress_work,
-                  &elements.e_plastic, &elements.e_hourglass, &elements.e_viscous,
-                  &elements.q_bulk, &elements.ev_rate,
-                  &elements.dt_stable})
+                  &elements.e_plastic, &elements.e_hourglass, &elements.e_viscous, &elements.q_bulk,
+                  &elements.ev_rate, &elements.dt_stable})
     v->assign(ne, 0.0);
   elements.force.assign(8 * ne, 0.0);
   elements.flags.assign(ne, 0);
@@ -179,8 +178,7 @@ void Model::initialize(double t0_s) {
     }
   for (std::size_t n = 0; n < nn; ++n)
     if (!(nodes.mass[n] > 0.0))
-      throw std::invalid_argument("fem mesh: node " + std::to_string(n) +
-                                  " belongs to no element");
+      throw std::invalid_argument("fem mesh: node " + std::to_string(n) + " belongs to no element");
   element_pass(0.0);
   gather_forces();
   apply_loads(t0_s);
@@ -306,8 +304,10 @@ void Model::element_pass(double dt) {
               // the exact plane-strain energy of the element bent along e_i (the mode's
               // parasitic shear left out), i.e. the stiffness of Belytschko & Bindeman's (1991)
               // assumed-strain stabilisation. It rotates with the element (objective).
-              const double k1 = mat.hourglass_coefficient * mat.hourglass_modulus_pa * gm.area * b11;
-              const double k2 = mat.hourglass_coefficient * mat.hourglass_modulus_pa * gm.area * b22;
+              const double k1 =
+                  mat.hourglass_coefficient * mat.hourglass_modulus_pa * gm.area * b11;
+              const double k2 =
+                  mat.hourglass_coefficient * mat.hourglass_modulus_pa * gm.area * b22;
               const double q1 = qdx * e1x + qdy * e1y, q2 = -qdx * e1y + qdy * e1x;
               const double fx1 = k1 * q1, fx2 = k2 * q2;
               qx = rqx + dt * (fx1 * e1x - fx2 * e1y);
@@ -400,15 +400,16 @@ void Model::element_pass(double dt) {
 
   if (dt > 0.0) last_dt_s_ = dt;
   const double* dts = es.dt_stable.data();
-  element_dt_s_ = controls_.safety_factor *
-                   ordered_min(
-                       ne,
-                       [&](std::size_t b, std::size_t e) {
-                         double m = std::numeric_limits<double>::infinity();
-                         for (std::size_t i = b; i < e; ++i) m = dts[i] < m ? dts[i] : m;
-                         return m;
-                       },
-                       std::numeric_limits<double>::infinity());
+  element_dt_s_ = controls_.safety_factor * ordered_min(
+                                                ne,
+                                                [&](std::size_t b, std::size_t e) {
+                                                  double m =
+                                                      std::numeric_limits<double>::infinity();
+                                                  for (std::size_t i = b; i < e; ++i)
+                                                    m = dts[i] < m ? dts[i] : m;
+                                                  return m;
+                                                },
+                                                std::numeric_limits<double>::infinity());
 }
 
 void Model::gather_forces() {
@@ -487,8 +488,8 @@ void Model::apply_loads(double t_s) {
   support_dt_s_ = std::numeric_limits<double>::infinity();
   for (std::uint32_t n : support_nodes_)
     if (spring_[n] > 0.0)
-      support_dt_s_ = std::fmin(support_dt_s_, controls_.safety_factor * 2.0 *
-                                                   std::sqrt(nodes.mass[n] / spring_[n]));
+      support_dt_s_ = std::fmin(
+          support_dt_s_, controls_.safety_factor * 2.0 * std::sqrt(nodes.mass[n] / spring_[n]));
 }
 
 std::size_t Model::limiting_element() const {
@@ -581,7 +582,9 @@ void Model::predict(double t_s, double dt_s, bool clear_coupling) {
   kick(t_s + 0.5 * dt_s, 0.5 * dt_s, dt_s, clear_coupling);
 }
 
-void Model::integrate(double t_s, double dt_s) { kick(t_s + dt_s, 0.5 * dt_s, 0.0, false); }
+void Model::integrate(double t_s, double dt_s) {
+  kick(t_s + dt_s, 0.5 * dt_s, 0.0, false);
+}
 
 double Model::element_area_m2(std::size_t e) const {
   double x[4], y[4];
@@ -609,11 +612,11 @@ void Model::check_health(double t_s) const {
   if (bad_node < ns.size()) {
     throw NumericalStop("fem: node " + std::to_string(bad_node) + " (reference position (" +
                         fmt("%.6g", ns.x0[bad_node]) + ", " + fmt("%.6g", ns.y0[bad_node]) +
-                        ") m) has a non-finite position or velocity at t = " +
-                        fmt("%.6g", t_s) + " s");
+                        ") m) has a non-finite position or velocity at t = " + fmt("%.6g", t_s) +
+                        " s");
   }
-  const std::size_t bad = first_index(elements.size(),
-                                      [&](std::size_t e) { return elements.flags[e] != 0; });
+  const std::size_t bad =
+      first_index(elements.size(), [&](std::size_t e) { return elements.flags[e] != 0; });
   if (bad == elements.size()) return;
   double x[4], y[4];
   for (int k = 0; k < 4; ++k) {
@@ -626,7 +629,9 @@ void Model::check_health(double t_s) const {
   const auto& lim = controls_.limits;
   std::string why;
   const std::uint8_t fl = elements.flags[bad];
-  if (fl & 1) why = "non-positive corner Jacobian " + fmt("%.3g", q.min_corner_jacobian_m2) + " m^2 (inverted or re-entrant corner)";
+  if (fl & 1)
+    why = "non-positive corner Jacobian " + fmt("%.3g", q.min_corner_jacobian_m2) +
+          " m^2 (inverted or re-entrant corner)";
   else if (fl & 2)
     why = "corner angles " + fmt("%.1f", q.min_angle_deg) + "-" + fmt("%.1f", q.max_angle_deg) +
           " deg outside [" + fmt("%g", lim.min_angle_deg) + ", " + fmt("%g", lim.max_angle_deg) +
@@ -642,8 +647,7 @@ void Model::check_health(double t_s) const {
                       ", centroid (" + fmt("%.6g", cx) + ", " + fmt("%.6g", cy) +
                       ") m) is too distorted at t = " + fmt("%.6g", t_s) + " s: " + why +
                       "; its angles " + fmt("%.1f", q.min_angle_deg) + "-" +
-                      fmt("%.1f", q.max_angle_deg) + " deg, aspect ratio " +
-                      fmt("%.3g", q.aspect));
+                      fmt("%.1f", q.max_angle_deg) + " deg, aspect ratio " + fmt("%.3g", q.aspect));
 }
 
 Energies Model::energies() const {
@@ -664,8 +668,9 @@ Energies Model::energies() const {
       return s;
     });
   };
-  en.kinetic = node_sum(
-      [&](std::size_t n) { return 0.5 * ns.mass[n] * (ns.vx[n] * ns.vx[n] + ns.vy[n] * ns.vy[n]); });
+  en.kinetic = node_sum([&](std::size_t n) {
+    return 0.5 * ns.mass[n] * (ns.vx[n] * ns.vx[n] + ns.vy[n] * ns.vy[n]);
+  });
   en.external_work = node_sum([&](std::size_t n) { return ns.work_ext[n]; });
   en.internal_work = node_sum([&](std::size_t n) { return ns.work_int[n]; });
   en.damping = -node_sum([&](std::size_t n) { return ns.work_damp[n]; });

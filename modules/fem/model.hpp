@@ -167,11 +167,11 @@ class Model {
   };
   std::vector<Pressure> pressures_;
   std::vector<Support> supports_;
-  std::vector<std::uint32_t> support_nodes_;               // nodes on any support segment
+  std::vector<std::uint32_t> support_nodes_;  // nodes on any support segment
   std::vector<std::uint8_t> has_dash_;
   std::vector<double> dash_xx_, dash_xy_, dash_yy_, spring_;  // per node, support nodes only
-  std::vector<TimeHistory> channels_;     // prescribed-velocity histories
-  std::vector<double> channel_value_;     // their values at the current kick
+  std::vector<TimeHistory> channels_;                         // prescribed-velocity histories
+  std::vector<double> channel_value_;                         // their values at the current kick
   std::vector<std::int32_t> bc_x_, bc_y_;  // channel per node and component, -1 = free
   std::vector<double> bc_coef_x_, bc_coef_y_;
   std::vector<std::uint32_t> incid_offset_, incid_item_;  // node -> 2 * (4 e + corner), sorted

@@ -111,8 +111,8 @@ inline QuadQuality quad_quality(const double x[4], const double y[4]) {
 /// bit 2 for the aspect ratio. cos_min = cos(min_angle) > 0, cos_max = cos(max_angle) < 0,
 /// aspect2 = max_aspect^2. An angle is too small when cos > cos_min, i.e. for dot > 0 when
 /// dot^2 > cos_min^2 |a|^2 |b|^2; too large when dot < 0 and dot^2 > cos_max^2 |a|^2 |b|^2.
-inline std::uint8_t quad_flags(const double x[4], const double y[4], double cos_min,
-                               double cos_max, double aspect2) {
+inline std::uint8_t quad_flags(const double x[4], const double y[4], double cos_min, double cos_max,
+                               double aspect2) {
   std::uint8_t flags = 0;
   double len2[4];
   for (int k = 0; k < 4; ++k) {

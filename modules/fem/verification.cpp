@@ -39,7 +39,9 @@ LameResult lame_cylinder(int through) {
   //   C = p a^2 / (b^2 - a^2).
   constexpr double a = 0.1, b = 0.2, p = 1e5;
   const double c = p * a * a / (b * b - a * a);
-  auto exact_ur = [&](double r) { return (1 + kNu) / kE * ((1 - 2 * kNu) * c * r + c * b * b / r); };
+  auto exact_ur = [&](double r) {
+    return (1 + kNu) / kE * ((1 - 2 * kNu) * c * r + c * b * b / r);
+  };
   auto exact_hoop = [&](double r) { return c * (1 + b * b / (r * r)); };
 
   const Mesh mesh = quarter_ring(a, b, through, 2 * through);
@@ -61,7 +63,8 @@ LameResult lame_cylinder(int through) {
     const double x0 = model.nodes.x0[n], y0 = model.nodes.y0[n];
     const double r0 = std::hypot(x0, y0);
     const double ur = ((model.nodes.x[n] - x0) * x0 + (model.nodes.y[n] - y0) * y0) / r0;
-    res.displacement_error = std::fmax(res.displacement_error, std::fabs(ur - exact_ur(r0)) / u_ref);
+    res.displacement_error =
+        std::fmax(res.displacement_error, std::fabs(ur - exact_ur(r0)) / u_ref);
     res.max_speed_m_per_s =
         std::fmax(res.max_speed_m_per_s, std::hypot(model.nodes.vx[n], model.nodes.vy[n]));
   }
@@ -138,7 +141,8 @@ std::vector<CollapseSample> thick_cylinder_collapse(int through, double end_s) {
     double fr = 0.0, ra = 0.0, rb = 0.0;
     for (auto n : inner) {
       const double r = std::hypot(model.nodes.x[n], model.nodes.y[n]);
-      fr += (model.nodes.fx_rct[n] * model.nodes.x[n] + model.nodes.fy_rct[n] * model.nodes.y[n]) / r;
+      fr +=
+          (model.nodes.fx_rct[n] * model.nodes.x[n] + model.nodes.fy_rct[n] * model.nodes.y[n]) / r;
       ra += r / inner.size();
     }
     for (auto n : outer) rb += std::hypot(model.nodes.x[n], model.nodes.y[n]) / outer.size();

@@ -20,7 +20,7 @@ struct LameResult {
   double hoop_error = 0.0;          // max_elements |sigma_theta - exact(r_c)| / sigma_theta(a)
   double max_speed_m_per_s = 0.0;   // residual speed at the end
   std::int64_t steps = 0;
-  double seconds = 0.0;             // wall time of the run
+  double seconds = 0.0;  // wall time of the run
 };
 LameResult lame_cylinder(int elements_through);
 
@@ -52,13 +52,13 @@ std::vector<CollapseSample> thick_cylinder_collapse(int elements_through, double
 /// (E = 40.1 GPa, nu = 0.12, rho = 2661 kg/m^3): impedance rho c_p = 1.05e7 Pa s/m, cavity
 /// stiffness 2 mu / b = 1.11e13 Pa/m; otherwise the ring is free.
 struct LinerRun {
-  double end_s = 0.0;          // time reached
-  bool stopped = false;        // ended by NumericalStop
+  double end_s = 0.0;    // time reached
+  bool stopped = false;  // ended by NumericalStop
   std::string stop_message;
   Energies energies;
-  double inner_work_j = 0.0;   // work done on the ring through the inner boundary (J/m)
+  double inner_work_j = 0.0;  // work done on the ring through the inner boundary (J/m)
   double outer_work_j = 0.0;
-  double max_radius_m = 0.0;   // largest node radius seen at the end
+  double max_radius_m = 0.0;  // largest node radius seen at the end
   std::int64_t steps = 0;
   double seconds = 0.0;
 };

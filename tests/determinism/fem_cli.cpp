@@ -31,7 +31,8 @@ TEST(FemCliDeterminism, PlasticLinerSameHashOnOneAndTwoThreadsAndRerun) {
   EXPECT_EQ(h1, h2);
   EXPECT_EQ(h2, h2b);
   // The hash must see a change of the physics.
-  const auto other = hash_of(c, 2, "fem-det-other",
-                             shorter + " --set modules.fem.materials.copper.yield_stress_pa=4.41e8");
+  const auto other =
+      hash_of(c, 2, "fem-det-other",
+              shorter + " --set modules.fem.materials.copper.yield_stress_pa=4.41e8");
   EXPECT_NE(h2, other);
 }

@@ -1,12 +1,11 @@
 // Bit-identical FEM state on 1 and 2 threads and on rerun: a plastic ring large enough for many
 // parallel tasks and several reduction chunks (8 x 1200 elements), under a sudden 15 GPa.
 #include <gtest/gtest.h>
+#include <tbb/global_control.h>
 
 #include <cstdint>
 #include <cstring>
 #include <string_view>
-
-#include <tbb/global_control.h>
 
 #include "modules/fem/driver.hpp"
 #include "modules/fem/mesh.hpp"

@@ -16,7 +16,9 @@ struct BadCase {
   std::string expect;
 };
 
-void PrintTo(const BadCase& c, std::ostream* os) { *os << c.name; }
+void PrintTo(const BadCase& c, std::ostream* os) {
+  *os << c.name;
+}
 
 class FemBadInput : public ::testing::TestWithParam<BadCase> {};
 
@@ -34,25 +36,34 @@ TEST_P(FemBadInput, ExitsWithCode2AndNamesTheKey) {
 INSTANTIATE_TEST_SUITE_P(
     Cases, FemBadInput,
     ::testing::Values(
-        BadCase{"unknown_key", {"modules.fem.mesh.radius=1"}, "modules.fem.mesh.radius: unknown key"},
-        BadCase{"radii_swapped", {"modules.fem.mesh.outer_radius_m=0.002"},
+        BadCase{
+            "unknown_key", {"modules.fem.mesh.radius=1"}, "modules.fem.mesh.radius: unknown key"},
+        BadCase{"radii_swapped",
+                {"modules.fem.mesh.outer_radius_m=0.002"},
                 "modules.fem.mesh.outer_radius_m: must be larger than inner_radius_m"},
-        BadCase{"poisson_half", {"modules.fem.materials.copper.poisson_ratio=0.5"},
+        BadCase{"poisson_half",
+                {"modules.fem.materials.copper.poisson_ratio=0.5"},
                 "modules.fem.materials.copper.poisson_ratio"},
-        BadCase{"unknown_material", {"modules.fem.mesh.material=\"steel\""},
+        BadCase{"unknown_material",
+                {"modules.fem.mesh.material=\"steel\""},
                 "modules.fem.mesh.material"},
-        BadCase{"unknown_edge_set", {"modules.fem.pressure.0.edge_set=\"left\""},
+        BadCase{"unknown_edge_set",
+                {"modules.fem.pressure.0.edge_set=\"left\""},
                 "modules.fem.pressure"},
-        BadCase{"bad_history_kind", {"modules.fem.pressure.0.history.kind=\"wave\""},
-                "kind"},
-        BadCase{"negative_decay", {"modules.fem.pressure.0.history.decay_time_s=-1e-6"},
+        BadCase{"bad_history_kind", {"modules.fem.pressure.0.history.kind=\"wave\""}, "kind"},
+        BadCase{"negative_decay",
+                {"modules.fem.pressure.0.history.decay_time_s=-1e-6"},
                 "decay_time_s: must be > 0, got -1e-06"},
-        BadCase{"plastic_without_yield", {"modules.fem.materials.copper.model=\"j2_plastic\""},
+        BadCase{"plastic_without_yield",
+                {"modules.fem.materials.copper.model=\"j2_plastic\""},
                 "modules.fem.materials.copper.yield_stress_pa: missing required key"},
-        BadCase{"unknown_work_set", {"modules.fem.work_sets=[\"inner\",\"middle\"]"},
+        BadCase{"unknown_work_set",
+                {"modules.fem.work_sets=[\"inner\",\"middle\"]"},
                 "modules.fem.work_sets: unknown node set \"middle\""},
-        BadCase{"too_few_around", {"modules.fem.mesh.elements_around=2"},
+        BadCase{"too_few_around",
+                {"modules.fem.mesh.elements_around=2"},
                 "modules.fem.mesh.elements_around: a full ring needs at least 3"},
-        BadCase{"sliver_mesh", {"modules.fem.mesh.elements_through=100"},
+        BadCase{"sliver_mesh",
+                {"modules.fem.mesh.elements_through=100"},
                 "outside the quality limits"}),
     [](const ::testing::TestParamInfo<BadCase>& i) { return i.param.name; });

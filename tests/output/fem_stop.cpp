@@ -1,7 +1,6 @@
 // A plastic ring that distorts stops through the command line with exit code 3, a message naming
 // the element, its position and the time, and result.h5 and summary.json written up to the stop.
 #include <gtest/gtest.h>
-
 #include <hdf5.h>
 
 #include "support/cli.hpp"

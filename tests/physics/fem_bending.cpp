@@ -1,6 +1,6 @@
-// Elastic bending with the hourglass stiffness: a cantilever (L/h = 10) two elements thick (one-point
-// quadrature alone has no bending stiffness at that resolution, the hourglass forces carry it)
-// under a load near the tip, brought to rest by dynamic relaxation. Exact tip deflection
+// Elastic bending with the hourglass stiffness: a cantilever (L/h = 10) two elements thick
+// (one-point quadrature alone has no bending stiffness at that resolution, the hourglass forces
+// carry it) under a load near the tip, brought to rest by dynamic relaxation. Exact tip deflection
 // (Timoshenko beam, plane strain), load P at distance a from the clamp:
 // P a^2 (3 L - a) / (6 E' I) + P a / (k G h), E' = E / (1 - nu^2), I = h^3 / 12, k = 5/6.
 #include <gtest/gtest.h>
@@ -39,7 +39,8 @@ double tip_deflection_error(int along, int through) {
   for (auto n : right) tip += (model.nodes.y[n] - model.nodes.y0[n]) / right.size();
   const double ep = mat.youngs_modulus_pa / (1 - 0.34 * 0.34), I = h * h * h / 12;
   const double a = L - 0.5 * dx;
-  const double exact = -(P * a * a * (3 * L - a) / (6 * ep * I) + P * a / (5.0 / 6.0 * mat.shear_modulus_pa * h));
+  const double exact =
+      -(P * a * a * (3 * L - a) / (6 * ep * I) + P * a / (5.0 / 6.0 * mat.shear_modulus_pa * h));
   return tip / exact - 1.0;
 }
 

@@ -28,8 +28,10 @@ TEST(FemCollapse, LimitPressureWithinThreePercent) {
     ++on_plateau;
     worst = std::fmax(worst, std::fabs(s.pressure_pa / s.limit_pa - 1.0));
   }
-  std::printf("collapse 8 x 16: %d samples at 0.8-3.5 %% expansion, largest deviation from the "
-              "limit pressure %.3f %%\n", on_plateau, 100 * worst);
+  std::printf(
+      "collapse 8 x 16: %d samples at 0.8-3.5 %% expansion, largest deviation from the "
+      "limit pressure %.3f %%\n",
+      on_plateau, 100 * worst);
   EXPECT_GE(on_plateau, 25);
   EXPECT_LT(worst, 0.03);  // measured 0.68 %
 }

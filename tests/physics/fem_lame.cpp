@@ -22,10 +22,11 @@ TEST(FemLame, ThickCylinderConvergesToExactSolution) {
   verification::LameResult e[3];
   for (int k = 0; k < 3; ++k) {
     e[k] = verification::lame_cylinder(meshes[k]);
-    std::printf("Lame %2d x %2d elements: u_r error %.4f %%, hoop stress error %.4f %%, "
-                "residual speed %.2e m/s\n",
-                meshes[k], 2 * meshes[k], 100 * e[k].displacement_error, 100 * e[k].hoop_error,
-                e[k].max_speed_m_per_s);
+    std::printf(
+        "Lame %2d x %2d elements: u_r error %.4f %%, hoop stress error %.4f %%, "
+        "residual speed %.2e m/s\n",
+        meshes[k], 2 * meshes[k], 100 * e[k].displacement_error, 100 * e[k].hoop_error,
+        e[k].max_speed_m_per_s);
   }
   const double order_u = std::log2(e[1].displacement_error / e[2].displacement_error);
   const double order_s = std::log2(e[1].hoop_error / e[2].hoop_error);

@@ -19,12 +19,13 @@ using verification::LinerSpec;
 LinerRun run_and_print(const LinerSpec& s) {
   const LinerRun r = verification::liner_ring(s);
   const auto& en = r.energies;
-  std::printf("liner E %.3g GPa, sigma_y %.3g MPa, p0 %.3g GPa, tau %.3g us, %s: reached %.4g us "
-              "in %lld steps%s; W_in %.4g J/m, W_out %.4g J/m, balance %+.3f %% of W_in\n",
-              s.youngs_modulus_pa / 1e9, s.yield_stress_pa / 1e6, s.pressure_pa / 1e9,
-              s.decay_s * 1e6, s.rock_support ? "granite support" : "free", r.end_s * 1e6,
-              static_cast<long long>(r.steps), r.stopped ? " (stopped)" : "", r.inner_work_j,
-              r.outer_work_j, 100 * en.balance_error() / r.inner_work_j);
+  std::printf(
+      "liner E %.3g GPa, sigma_y %.3g MPa, p0 %.3g GPa, tau %.3g us, %s: reached %.4g us "
+      "in %lld steps%s; W_in %.4g J/m, W_out %.4g J/m, balance %+.3f %% of W_in\n",
+      s.youngs_modulus_pa / 1e9, s.yield_stress_pa / 1e6, s.pressure_pa / 1e9, s.decay_s * 1e6,
+      s.rock_support ? "granite support" : "free", r.end_s * 1e6, static_cast<long long>(r.steps),
+      r.stopped ? " (stopped)" : "", r.inner_work_j, r.outer_work_j,
+      100 * en.balance_error() / r.inner_work_j);
   if (r.stopped) std::printf("  %s\n", r.stop_message.c_str());
   return r;
 }

@@ -5,7 +5,6 @@
 
 #include <cmath>
 #include <fstream>
-
 #include <nlohmann/json.hpp>
 
 #include "engine/simulation.hpp"
@@ -15,7 +14,8 @@
 namespace {
 
 TEST(FemTranslation, DragCylinderTranslatesUnstressed) {
-  std::ifstream in(std::string(ROCKBLAST_SOURCE_DIR) + "/configs/fem-drag-cylinder-translation.json");
+  std::ifstream in(std::string(ROCKBLAST_SOURCE_DIR) +
+                   "/configs/fem-drag-cylinder-translation.json");
   nlohmann::json doc = nlohmann::json::parse(in);
   doc["time"]["end_s"] = 20e-6;
   rb::CaseReader reader(doc);

@@ -64,7 +64,8 @@ TEST(FemQuad, QualityOfSquareAndSkewedQuad) {
   EXPECT_EQ(quad_flags(sx, sy, std::cos(10 * M_PI / 180), std::cos(170 * M_PI / 180), 400.0), 0);
   // Rhombus with a 5 degree corner: angle flag only.
   const double a = 5.0 * M_PI / 180.0;
-  const double rx[4] = {0, 1, 1 + std::cos(a), std::cos(a)}, ry[4] = {0, 0, std::sin(a), std::sin(a)};
+  const double rx[4] = {0, 1, 1 + std::cos(a), std::cos(a)},
+               ry[4] = {0, 0, std::sin(a), std::sin(a)};
   EXPECT_EQ(quad_flags(rx, ry, std::cos(10 * M_PI / 180), std::cos(170 * M_PI / 180), 400.0), 2);
   // A bow-tie (crossed) quad: non-positive Jacobian.
   const double bx[4] = {0, 1, 0, 1}, by[4] = {0, 0, 1, 1};
@@ -74,7 +75,9 @@ TEST(FemQuad, QualityOfSquareAndSkewedQuad) {
   EXPECT_EQ(quad_flags(lx, ly, std::cos(10 * M_PI / 180), std::cos(170 * M_PI / 180), 400.0), 4);
 }
 
-Material copper() { return make_material(MaterialKind::kElastic, 8960.0, 119e9, 0.34); }
+Material copper() {
+  return make_material(MaterialKind::kElastic, 8960.0, 119e9, 0.34);
+}
 
 // A 4 x 4 patch with every interior node moved off the grid.
 Mesh distorted_patch() {
@@ -156,7 +159,8 @@ TEST(FemElement, ElementForcesHaveNoNetForceOrMoment) {
     double fx = 0, fy = 0, mz = 0;
     for (int k = 0; k < 4; ++k) {
       const auto n = mesh.conn[4 * e + k];
-      const double gx = model.elements.force[8 * e + 2 * k], gy = model.elements.force[8 * e + 2 * k + 1];
+      const double gx = model.elements.force[8 * e + 2 * k],
+                   gy = model.elements.force[8 * e + 2 * k + 1];
       fx += gx;
       fy += gy;
       mz += mesh.x_m[n] * gy - mesh.y_m[n] * gx;
@@ -265,15 +269,15 @@ TEST(FemElement, SpinningStretchMatchesNonSpinningStretch) {
   auto error = [&](int steps) {
     const Stress still = drive(0.0, steps);
     const Stress spun = drive(2 * M_PI / 1e-3 * 3, steps);  // three turns during the stretch
-    EXPECT_GT(still.xx, 1e8);  // (lambda + 2 mu) * 1e-3 ~ 1.8e8 Pa
+    EXPECT_GT(still.xx, 1e8);                               // (lambda + 2 mu) * 1e-3 ~ 1.8e8 Pa
     return std::fmax(std::fmax(std::fabs(spun.xx - still.xx), std::fabs(spun.yy - still.yy)),
                      std::fmax(std::fabs(spun.xy - still.xy), std::fabs(spun.zz - still.zz))) /
            still.xx;
   };
   const double e1 = error(1000), e2 = error(2000);
   std::printf("spin+stretch, relative stress error: 1000 steps %.3g, 2000 steps %.3g\n", e1, e2);
-  EXPECT_LT(e2, 1e-4);       // measured 2.2e-5
-  EXPECT_GT(e1 / e2, 3.5);   // second order: 4
+  EXPECT_LT(e2, 1e-4);      // measured 2.2e-5
+  EXPECT_GT(e1 / e2, 3.5);  // second order: 4
 }
 
 }  // namespace

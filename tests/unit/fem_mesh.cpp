@@ -11,7 +11,9 @@
 namespace rb::fem {
 namespace {
 
-Material copper() { return make_material(MaterialKind::kElastic, 8960.0, 119e9, 0.34); }
+Material copper() {
+  return make_material(MaterialKind::kElastic, 8960.0, 119e9, 0.34);
+}
 
 RingSpec liner(int through, int around) {
   RingSpec s;
