@@ -16,6 +16,7 @@
 #include "modules/registry.hpp"
 
 int main(int argc, char** argv) {
+  rb::Simulation::install_signal_handlers();
   CLI::App app{"rockblast: 2D rock blasting with bonded disks, smoothed particles and finite elements"};
   app.require_subcommand(1);
   std::string case_file, out_dir, dot_file;

@@ -42,6 +42,14 @@ std::string human_time(double s) {
 
 void Simulation::request_stop() { g_stop_requested = true; }
 
+void Simulation::install_signal_handlers() {
+  // A request that arrives while the case is still being set up is kept: the run then stops
+  // cleanly right after writing its first frame.
+  auto on_signal = [](int) { Simulation::request_stop(); };
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+}
+
 Simulation::Simulation(CaseReader& reader, const ModuleRegistry& registry)
     : case_json_(reader.json()) {
   CaseNode root = reader.root();
@@ -167,10 +175,7 @@ nlohmann::json Simulation::run(const std::filesystem::path& out_dir, int threads
     for (auto& m : modules_) m->write_frame(out, static_cast<double>(step) * time_.dt_s);
   };
 
-  g_stop_requested = false;
-  auto on_signal = [](int) { Simulation::request_stop(); };
-  auto old_int = std::signal(SIGINT, on_signal);
-  auto old_term = std::signal(SIGTERM, on_signal);
+  install_signal_handlers();
 
   spdlog::info("running {} steps of {} to {} on {} thread(s)", steps, human_time(time_.dt_s),
                human_time(time_.end_s), threads);
@@ -218,8 +223,6 @@ nlohmann::json Simulation::run(const std::filesystem::path& out_dir, int threads
     sample(step);
     frame(step);
   }
-  std::signal(SIGINT, old_int);
-  std::signal(SIGTERM, old_term);
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   const std::int64_t done = status == "completed" ? steps : step;

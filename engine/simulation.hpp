@@ -47,6 +47,8 @@ class Simulation {
   std::uint64_t state_hash() const;
   /// Requests a clean stop at the end of the current step (signal handlers use it).
   static void request_stop();
+  /// SIGINT and SIGTERM request a clean stop (idempotent; the CLI calls it first thing).
+  static void install_signal_handlers();
 
  private:
   Scene scene_;
