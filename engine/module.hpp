@@ -47,6 +47,9 @@ class Module {
   virtual double entities() const = 0;
   /// Describes the resolved set-up (counts, parameters) for `rockblast check` and the log.
   virtual nlohmann::json describe() const = 0;
+  /// Non-empty when the module has finished what the case asked of it (e.g. a laboratory test
+  /// past its peak): the run then ends cleanly after this step, as completed, with the reason.
+  virtual std::string stop_reason() const { return {}; }
 };
 
 using ModuleFactory = std::function<std::unique_ptr<Module>(const CaseNode&, Scene&)>;

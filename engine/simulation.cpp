@@ -177,7 +177,7 @@ nlohmann::json Simulation::run(const std::filesystem::path& out_dir, int threads
   const auto wall0 = std::chrono::steady_clock::now();
   auto last_report = wall0;
   std::int64_t last_step = 0;
-  std::string status = "completed", message;
+  std::string status = "completed", message, stop_reason;
   std::int64_t step = 0;
   sample(0);
   frame(0);
@@ -187,8 +187,11 @@ nlohmann::json Simulation::run(const std::filesystem::path& out_dir, int threads
       graph_.run({static_cast<double>(step) * time_.dt_s, step});
       const std::int64_t done = step + 1;
       for (auto& m : modules_) m->write_events(out);
-      if (done % series_every == 0 || done == steps) sample(done);
-      if (done % frame_every == 0 || done == steps) frame(done);
+      for (auto& m : modules_)
+        if (stop_reason.empty()) stop_reason = m->stop_reason();
+      const bool last = done == steps || !stop_reason.empty();
+      if (done % series_every == 0 || last) sample(done);
+      if (done % frame_every == 0 || last) frame(done);
       const auto now = std::chrono::steady_clock::now();
       const double since = std::chrono::duration<double>(now - last_report).count();
       if (since >= output_.progress_interval_wall_s) {
@@ -199,6 +202,11 @@ nlohmann::json Simulation::run(const std::filesystem::path& out_dir, int threads
         last_report = now;
         last_step = done;
         out.flush();
+      }
+      if (!stop_reason.empty()) {
+        spdlog::info("finished at t = {}: {}", human_time(done * time_.dt_s), stop_reason);
+        ++step;
+        break;
       }
       if (g_stop_requested) {
         status = "interrupted";
@@ -222,12 +230,13 @@ nlohmann::json Simulation::run(const std::filesystem::path& out_dir, int threads
   std::signal(SIGTERM, old_term);
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
-  const std::int64_t done = status == "completed" ? steps : step;
+  const std::int64_t done = status == "completed" && stop_reason.empty() ? steps : step;
   out.close();
 
   nlohmann::json summary;
   summary["status"] = status;
   if (!message.empty()) summary["message"] = message;
+  if (!stop_reason.empty()) summary["stop_reason"] = stop_reason;
   summary["steps"] = done;
   summary["dt_s"] = time_.dt_s;
   summary["critical_dt_s"] = time_.critical_dt_s;

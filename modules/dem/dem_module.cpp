@@ -52,12 +52,16 @@ DemModule::DemModule(const CaseNode& node, Scene& scene)
   for (double r : disks_.radius_m) rmin = std::min(rmin, r);
   skin_m_ = node.number_or("neighbour_skin_m", 0.2 * rmin, positive());
   read_loading(node.object_opt("loading") ? node.object("loading") : node);
+  walls_.read(node, materials_[0], disks_);
+  if (auto lt = node.object_opt("lab_test"))
+    lab_ = std::make_unique<LabTest>(*lt, disks_, shape_, materials_[0], density_kg_per_m3_, walls_);
 
   // Stable step of the disk springs: sqrt(m/k) for the lightest disk and the stiffest spring
   // (the single-contact oscillator limit is 2*sqrt(m/k); several contacts and the
   // tangential-rotational coupling (effective 3*ks) lower it, see ARCHITECTURE.md).
   double kmax = 0;
   for (const auto& m : materials_) kmax = std::max({kmax, m.kn_pa, m.ks_pa});
+  kmax = std::max(kmax, walls_.max_stiffness_pa());
   double mmin = std::numeric_limits<double>::infinity();
   for (double m : disks_.mass_kg) mmin = std::min(mmin, m);
   critical_dt_s_ = safety_factor_ * std::sqrt(mmin / kmax);
@@ -77,6 +81,7 @@ DemModule::DemModule(const CaseNode& node, Scene& scene)
   // Forces of the initial state, for the first half kick.
   external_loads(0.0);
   contact_forces();
+  walls_.compute(disks_, 0.0, 0.0);
   gather();
   initial_energy_j_ = kinetic_energy() + strain_energy();
   load_power_w_ = 0.0;
@@ -394,6 +399,7 @@ void DemModule::rebuild_neighbours(bool reorder) {
   x_ref_ = disks_.x;
   y_ref_ = disks_.y;
   block_broke_.assign((m + kContactBlock - 1) / kContactBlock, 0);
+  walls_.rebuild(disks_, skin_m_);
   ++rebuilds_;
 }
 
@@ -408,7 +414,7 @@ void DemModule::update_neighbours() {
     }
     return mx;
   });
-  if (moved > limit || !std::isfinite(moved))
+  if (moved > limit || !std::isfinite(moved) || walls_.moved_since_rebuild_m() > 0.5 * skin_m_)
     rebuild_neighbours(reorder_every_ > 0 && rebuilds_ % reorder_every_ == 0);
 }
 
@@ -503,6 +509,7 @@ void DemModule::gather() {
       disks_.torque[d] = t;
     }
   });
+  walls_.add_forces(disks_);
 }
 
 void DemModule::kick(double half_dt) {
@@ -553,7 +560,7 @@ void DemModule::predict() {
   });
 }
 
-void DemModule::finish_step(double /*t_end_s*/) {
+void DemModule::finish_step(double t_end_s) {
   kick(0.5 * dt_s_);
   // Work of the loads, trapezoidal in time with synchronous velocities.
   double power = 0.0;
@@ -565,6 +572,7 @@ void DemModule::finish_step(double /*t_end_s*/) {
   for (auto d : prescribed_disks_)
     power -= (disks_.fx[d] + disks_.fx_ext[d]) * disks_.vx[d] +
              (disks_.fy[d] + disks_.fy_ext[d]) * disks_.vy[d] + disks_.torque[d] * disks_.omega[d];
+  power += walls_.power_w(t_end_s);
   external_work_j_ += 0.5 * dt_s_ * (load_power_w_ + power);
   load_power_w_ = power;
 }
@@ -646,7 +654,10 @@ void DemModule::attach(StepGraph& g) {
         [this](const StepContext&) { contact_forces(); });
   g.add(Stage::kForces, "dem.loads", {}, {"disks.external_force"},
         [this](const StepContext& c) { external_loads(c.t_s + dt_s_); });
-  g.add(Stage::kGather, "dem.gather", {"contacts.forces"}, {"disks.force"},
+  if (!walls_.empty())
+    g.add(Stage::kForces, "dem.walls", {"disks.position", "disks.velocity"}, {"walls.forces"},
+          [this](const StepContext& c) { walls_.compute(disks_, c.t_s + dt_s_, dt_s_); });
+  g.add(Stage::kGather, "dem.gather", {"contacts.forces", "walls.forces"}, {"disks.force"},
         [this](const StepContext&) { gather(); });
   g.add(Stage::kIntegrate, "dem.kick", {"disks.force", "disks.external_force"},
         {"disks.velocity"}, [this](const StepContext& c) { finish_step(c.t_s + dt_s_); });
@@ -655,6 +666,12 @@ void DemModule::attach(StepGraph& g) {
           collect_cracks(c.t_s + dt_s_);
           if (c.step % 32 == 0) check_health(c.t_s + dt_s_);
         });
+  if (lab_)
+    g.add(Stage::kOutput, "dem.lab_test", {"disks.position", "walls.forces", "dem.crack_log"},
+          {"dem.lab_curve"}, [this](const StepContext& c) {
+            lab_->record(disks_, scene_.disk_order_epoch, walls_, c.t_s + dt_s_, dt_s_,
+                         tensile_cracks_, shear_cracks_);
+          });
 }
 
 void DemModule::declare_output(ResultFile& out) {
@@ -691,6 +708,8 @@ void DemModule::declare_output(ResultFile& out) {
     r[disks_.id[d]] = disks_.radius_m[d];
   }
   out.write_static("disk_radius_m", r, "m");
+  walls_.declare_output(out);
+  if (lab_) lab_->declare_output(out);
 }
 
 void DemModule::sample_series(std::vector<double>& row) {
@@ -699,9 +718,11 @@ void DemModule::sample_series(std::vector<double>& row) {
   row.push_back(static_cast<double>(bonded_contacts()));
   row.push_back(kinetic_energy());
   row.push_back(strain_energy());
-  row.push_back(dissipated_j_);
+  row.push_back(dissipated_energy());
   row.push_back(external_work_j_);
   row.push_back(energy_error());
+  walls_.sample_series(row);
+  if (lab_) lab_->sample_series(row);
 }
 
 void DemModule::write_frame(ResultFile& out, double t_s) {
@@ -728,6 +749,7 @@ void DemModule::write_frame(ResultFile& out, double t_s) {
 }
 
 void DemModule::write_events(ResultFile& out) {
+  if (lab_) lab_->write_events(out);
   if (pending_.t.empty()) return;
   out.append_log(crack_log_, {pending_.t, pending_.x, pending_.y, pending_.angle, pending_.length,
                               pending_.type, pending_.id_i, pending_.id_j});
@@ -745,7 +767,7 @@ double DemModule::kinetic_energy() const {
 }
 
 double DemModule::strain_energy() const {
-  return ordered_sum(contacts_.size(), [&](std::size_t b, std::size_t e) {
+  return walls_.strain_energy() + ordered_sum(contacts_.size(), [&](std::size_t b, std::size_t e) {
     double s = 0;
     for (std::size_t c = b; c < e; ++c)
       if (contacts_.flags[c] & kTouching)
@@ -755,7 +777,7 @@ double DemModule::strain_energy() const {
 }
 
 double DemModule::energy_error() const {
-  const double total = kinetic_energy() + strain_energy() + dissipated_j_;
+  const double total = kinetic_energy() + strain_energy() + dissipated_energy();
   const double scale = std::max({initial_energy_j_, external_work_j_, 1e-300});
   return (total - initial_energy_j_ - external_work_j_) / scale;
 }
@@ -796,6 +818,7 @@ void DemModule::hash_state(StateHasher& h) const {
   h.add(contacts_.flags);
   h.add_value(tensile_cracks_);
   h.add_value(shear_cracks_);
+  walls_.hash(h);
 }
 
 void DemModule::summarize(nlohmann::json& out) const {
@@ -806,10 +829,15 @@ void DemModule::summarize(nlohmann::json& out) const {
   out["shear_cracks"] = shear_cracks_;
   out["kinetic_energy_j"] = kinetic_energy();
   out["strain_energy_j"] = strain_energy();
-  out["dissipated_energy_j"] = dissipated_j_;
+  out["dissipated_energy_j"] = dissipated_energy();
   out["external_work_j"] = external_work_j_;
   out["energy_balance_error"] = energy_error();
   out["neighbour_rebuilds"] = rebuilds_;
+  for (const auto& w : walls_.all())
+    out["walls"][w.name] = {{"force_x_n_per_m", w.force_x}, {"force_y_n_per_m", w.force_y},
+                            {"displacement_x_m", w.dx}, {"displacement_y_m", w.dy},
+                            {"seated_disks", w.seats.size()}, {"touching", w.touching()}};
+  if (lab_) out["lab_test"] = lab_->results(disks_, contacts_);
 }
 
 nlohmann::json DemModule::describe() const {
@@ -828,8 +856,14 @@ nlohmann::json DemModule::describe() const {
   j["neighbour_skin_m"] = skin_m_;
   j["loaded_disks"] = load_disk_.size();
   j["prescribed_disks"] = prescribed_disks_.size();
+  for (const auto& w : walls_.all())
+    j["walls"][w.name] = {{"from_m", {w.ax, w.ay}}, {"to_m", {w.bx, w.by}},
+                          {"velocity_m_per_s", {w.vx, w.vy}}, {"ramp_time_s", w.ramp_time_s},
+                          {"seated_disks", w.seats.size()}, {"candidates", w.disk.size()}};
   return j;
 }
+
+std::string DemModule::stop_reason() const { return lab_ ? lab_->stop_reason() : std::string(); }
 
 std::unique_ptr<Module> make_dem_module(const CaseNode& node, Scene& scene) {
   return std::make_unique<DemModule>(node, scene);

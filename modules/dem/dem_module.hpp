@@ -9,8 +9,10 @@
 #include "engine/grid.hpp"
 #include "engine/module.hpp"
 #include "modules/dem/contact_law.hpp"
+#include "modules/dem/lab_test.hpp"
 #include "modules/dem/loading.hpp"
 #include "modules/dem/packing.hpp"
+#include "modules/dem/walls.hpp"
 
 namespace rb::dem {
 
@@ -44,6 +46,7 @@ class DemModule final : public Module {
   void summarize(nlohmann::json& out) const override;
   double entities() const override { return static_cast<double>(disks_.size()); }
   nlohmann::json describe() const override;
+  std::string stop_reason() const override;
 
   // ---- the stages, public so tests and benchmarks can time and drive them one by one ----
   void predict();                 // first half kick, drift
@@ -60,7 +63,7 @@ class DemModule final : public Module {
   // ---- diagnostics ----
   double kinetic_energy() const;
   double strain_energy() const;
-  double dissipated_energy() const { return dissipated_j_; }
+  double dissipated_energy() const { return dissipated_j_ + walls_.dissipated_j(); }
   double external_work() const { return external_work_j_; }
   /// (kinetic + strain + dissipated - external work - initial) / max(initial, external work).
   double energy_error() const;
@@ -72,6 +75,9 @@ class DemModule final : public Module {
   /// Mean stress of the contact forces over the specimen area, Pa (compression > 0).
   double mean_contact_stress_pa() const;
   const std::vector<ContactMaterial>& materials() const { return materials_; }
+  const Walls& walls() const { return walls_; }
+  /// The laboratory test of the case (lab_test), or null.
+  const LabTest* lab_test() const { return lab_.get(); }
 
  private:
   void build_specimen(const CaseNode& node);
@@ -129,6 +135,10 @@ class DemModule final : public Module {
     }
   } pending_;
   std::vector<double> frame_buffer_;
+
+  // Platens and other rigid walls (walls.hpp), and the laboratory test driving them.
+  Walls walls_;
+  std::unique_ptr<LabTest> lab_;
 };
 
 std::unique_ptr<Module> make_dem_module(const CaseNode& node, Scene& scene);
