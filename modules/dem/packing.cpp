@@ -18,7 +18,7 @@
 namespace rb::dem {
 namespace {
 
-constexpr int kAlgorithmVersion = 2;  // bump when the generator changes its output
+constexpr int kAlgorithmVersion = 4;  // bump when the generator changes its output
 
 // Uniform radii from a standardised engine (mt19937_64's output sequence is fixed by the C++
 // standard; the distributions of the library are not), so packings are the same everywhere.
@@ -149,6 +149,61 @@ Packing generate_packing(const PackingParams& p) {
   const double tol = 1e-12 * p.radius_min_m;
   double r = radii.next();
   std::vector<std::int32_t> hits;
+  // Overlaps of a trial disk (cx, cy, rr) with the placed disks other than the two it rests on:
+  // front disks go to `hits`, the most deeply overlapped interior one to `interior`.
+  auto probe = [&](double cx, double cy, double rr, std::int32_t s1, std::int32_t s2,
+                   std::int32_t& interior) {
+    hits.clear();
+    interior = -1;
+    double deepest = 0;
+    grid.near(cx, cy, [&](std::int32_t k) {
+      if (k == s1 || k == s2) return;
+      const double ox = px[k] - cx, oy = py[k] - cy, reach = pr[k] + rr - tol;
+      const double d2 = ox * ox + oy * oy;
+      if (d2 >= reach * reach) return;
+      if (in_front[k]) {
+        hits.push_back(k);
+      } else if (reach - std::sqrt(d2) > deepest) {
+        deepest = reach - std::sqrt(d2);
+        interior = k;
+      }
+    });
+  };
+  auto insert_after = [&](std::int32_t a, double cx, double cy) {
+    const std::int32_t b = nxt[a];
+    const std::int32_t n = add(cx, cy, r);
+    nxt[a] = n;
+    prv[n] = a;
+    nxt[n] = b;
+    prv[b] = n;
+    front_queue.push({std::hypot(cx, cy), n});
+    r = radii.next();
+  };
+  // Centre of a disk of radius rr tangent to disks u and v on the side away from the centre;
+  // false if they are too far apart.
+  auto tangent_outward = [&](std::int32_t u, std::int32_t v, double rr, double& cx, double& cy) {
+    const double dx = px[v] - px[u], dy = py[v] - py[u], d = std::hypot(dx, dy);
+    const double ru = pr[u] + rr, rv = pr[v] + rr;
+    if (!(d < ru + rv) || d <= std::abs(ru - rv)) return false;
+    const double along = (ru * ru - rv * rv + d * d) / (2 * d);
+    const double h = std::sqrt(std::max(ru * ru - along * along, 0.0));
+    const double ex = dx / d, ey = dy / d;
+    const double x1 = px[u] + along * ex + h * ey, y1 = py[u] + along * ey - h * ex;
+    const double x2 = px[u] + along * ex - h * ey, y2 = py[u] + along * ey + h * ex;
+    const bool first = x1 * x1 + y1 * y1 >= x2 * x2 + y2 * y2;
+    cx = first ? x1 : x2;
+    cy = first ? y1 : y2;
+    return true;
+  };
+  // Gives up on a after a few radii: the front closes over it, leaving a void.
+  auto fail_at = [&](std::int32_t a) {
+    if (++failures[a] > 4) {
+      in_front[a] = 0;
+      nxt[prv[a]] = nxt[a];
+      prv[nxt[a]] = prv[a];
+    }
+    r = radii.next();
+  };
   // The disk to grow from is drawn among the kChoice front disks nearest the centre. Always
   // taking the nearest one makes the front sweep round in a spiral and leaves a spiral seam of
   // missing bonds that cracks then follow; the random choice breaks it up into short,
@@ -174,43 +229,54 @@ Packing generate_packing(const PackingParams& p) {
     const double dx = px[b] - px[a], dy = py[b] - py[a];
     const double d = std::hypot(dx, dy);
     const double ra = pr[a] + r, rb = pr[b] + r;
-    const double along = (ra * ra - rb * rb + d * d) / (2 * d);
-    const double h2 = ra * ra - along * along;
-    if (!(h2 > 0) || d > ra + rb) {
-      // The gap a-b is too wide for this disk: close the front over it.
-      if (++failures[a] > 4) {
-        in_front[a] = 0;
-        nxt[prv[a]] = b;
-        prv[b] = prv[a];
+    const double ex = dx / d, ey = dy / d;
+    double cx, cy;
+    if (d < ra + rb) {
+      const double along = (ra * ra - rb * rb + d * d) / (2 * d);
+      const double h = std::sqrt(std::max(ra * ra - along * along, 0.0));
+      cx = px[a] + along * ex + h * ey;
+      cy = py[a] + along * ey - h * ex;
+    } else {
+      // The gap a-b is wider than this disk. Closing the front over such gaps left voids that
+      // the following layers continued into seams of missing bonds; instead the gap is filled
+      // on the line a-b: by the disk that touches both when its radius is allowed, else by this
+      // disk touching a, which narrows the gap (never to a sliver: that would leave a pair
+      // nearly touching but unbonded).
+      const double gap = d - pr[a] - pr[b];
+      if (gap <= 2 * p.radius_max_m) {
+        r = 0.5 * gap;
+      } else if (gap - 2 * r < p.radius_min_m) {
+        r = std::max(p.radius_min_m, 0.5 * (gap - p.radius_min_m));
       }
-      r = radii.next();
+      cx = px[a] + (pr[a] + r) * ex;
+      cy = py[a] + (pr[a] + r) * ey;
+    }
+    std::int32_t interior = -1;
+    probe(cx, cy, r, a, b, interior);
+    if (hits.empty() && interior < 0) {
+      insert_after(a, cx, cy);
       continue;
     }
-    const double ex = dx / d, ey = dy / d, h = std::sqrt(h2);
-    const double cx = px[a] + along * ex + h * ey, cy = py[a] + along * ey - h * ex;
+    if (hits.empty()) {
+      // Only a disk already behind the front is in the way (the front was cut over it and it
+      // stands out): rest the new disk on a and that disk, or on that disk and b, rather than
+      // give up the place.
+      bool placed = false;
+      for (int side = 0; side < 2 && !placed; ++side) {
+        const std::int32_t u = side == 0 ? a : interior, v = side == 0 ? interior : b;
+        double qx, qy;
+        std::int32_t other = -1;
+        if (!tangent_outward(u, v, r, qx, qy)) continue;
+        probe(qx, qy, r, u, v, other);
+        if (hits.empty() && other < 0) {
+          insert_after(a, qx, qy);
+          placed = true;
+        }
+      }
+      if (!placed) fail_at(a);
+      continue;
+    }
     // The overlapping front disk closest along the front decides how the front is cut.
-    hits.clear();
-    bool interior_hit = false;
-    grid.near(cx, cy, [&](std::int32_t k) {
-      if (k == a || k == b) return;
-      const double ox = px[k] - cx, oy = py[k] - cy, rr = pr[k] + r - tol;
-      if (ox * ox + oy * oy < rr * rr) {
-        if (in_front[k])
-          hits.push_back(k);
-        else
-          interior_hit = true;
-      }
-    });
-    if (hits.empty() && !interior_hit) {
-      const std::int32_t n = add(cx, cy, r);
-      nxt[a] = n;
-      prv[n] = a;
-      nxt[n] = b;
-      prv[b] = n;
-      front_queue.push({std::hypot(cx, cy), n});
-      r = radii.next();
-      continue;
-    }
     auto is_hit = [&](std::int32_t k) {
       return std::find(hits.begin(), hits.end(), k) != hits.end();
     };
@@ -218,14 +284,14 @@ Packing generate_packing(const PackingParams& p) {
     std::int32_t fwd_k = -1, bwd_k = -1;
     {
       std::int32_t k = nxt[b];
-      for (int s = 0; s < kWalk && k != a && !hits.empty(); ++s, k = nxt[k])
+      for (int s = 0; s < kWalk && k != a; ++s, k = nxt[k])
         if (is_hit(k)) {
           fwd = s;
           fwd_k = k;
           break;
         }
       k = prv[a];
-      for (int s = 0; s < kWalk && k != b && !hits.empty(); ++s, k = prv[k])
+      for (int s = 0; s < kWalk && k != b; ++s, k = prv[k])
         if (is_hit(k)) {
           bwd = s;
           bwd_k = k;
@@ -237,14 +303,7 @@ Packing generate_packing(const PackingParams& p) {
     } else if (bwd >= 0) {
       unlink_between(bwd_k, b);  // next try: tangent to the hit disk and b (a leaves the front)
     } else {
-      // Only interior disks (or front disks far along it) overlap: a defect of the front near
-      // a. Try other radii a few times, then close the front over a.
-      if (++failures[a] > 4) {
-        in_front[a] = 0;
-        nxt[prv[a]] = b;
-        prv[b] = prv[a];
-      }
-      r = radii.next();
+      fail_at(a);  // only front disks far along it overlap: a defect of the front near a
     }
   }
 
