@@ -1,8 +1,9 @@
 // rockblast: loads a JSON case and runs it.
 //   rockblast run CASE.json --out DIR [--threads N] [--set key=value ...]
 //   rockblast check CASE.json [--set key=value ...]
+//   rockblast calibrate TARGETS.json --out DIR [--threads N]
 // Exit codes: 0 success, 2 invalid input, 3 numerical stop, 4 interrupted by a signal (the
-// output written until then is kept).
+// output written until then is kept), 5 calibration not converged.
 #include <fstream>
 #include <iostream>
 #include <memory>
@@ -13,6 +14,7 @@
 
 #include "engine/errors.hpp"
 #include "engine/simulation.hpp"
+#include "modules/dem/calibrate.hpp"
 #include "modules/registry.hpp"
 
 int main(int argc, char** argv) {
@@ -36,6 +38,16 @@ int main(int argc, char** argv) {
   check->add_option("--set", sets, "override a case key: key.path=value (value as JSON)");
   check->add_option("--dot", dot_file, "also write the step graph as Graphviz DOT to this file");
 
+  auto* calibrate = app.add_subcommand(
+      "calibrate", "find rock micro-parameters (kn, ks, nb, sb) for target E, nu, sigma_t (UCS) "
+                   "by numerical uniaxial and Brazilian tests");
+  calibrate->add_option("targets", case_file, "targets file (JSON, see modules/dem/CALIBRATION.md)")
+      ->required();
+  calibrate->add_option("--out", out_dir, "output folder (material.json, calibration.json, runs/)")
+      ->required();
+  calibrate->add_option("--threads", threads, "worker threads")->check(CLI::Range(1, 256));
+  calibrate->add_option("--log", log_level, "log level of the test runs: debug, info, warn, error");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -47,6 +59,26 @@ int main(int argc, char** argv) {
   tbb::global_control limit(tbb::global_control::max_allowed_parallelism,
                             static_cast<std::size_t>(threads));
   try {
+    if (*calibrate) {
+      const auto request = rb::dem::read_calibration_request(case_file);
+      if (log_level == "info") spdlog::set_level(spdlog::level::warn);  // one line per iteration
+      int k = 0;
+      const auto result = rb::dem::calibrate(
+          request, rb::module_registry(), out_dir, threads, [&](const rb::dem::CalibrationIteration& it) {
+            const auto& m = it.material;
+            const auto& me = it.measured;
+            std::printf("iteration %d: kn %.4g Pa, ks %.4g Pa, nb %.4g N/m, sb %.4g N/m -> E %.2f GPa, "
+                        "nu %.4f, sigma_t %.3f MPa, UCS %.1f MPa; worst miss %.1f %% (%.0f s)\n",
+                        ++k, m.kn_pa, m.ks_pa, m.nb_n_per_m, m.sb_n_per_m, me.youngs_modulus_pa * 1e-9,
+                        me.poissons_ratio, me.tensile_strength_pa * 1e-6, me.ucs_pa * 1e-6,
+                        100 * it.worst_error, it.wall_s);
+            std::fflush(stdout);
+          });
+      std::printf("%s after %zu iterations (%d simulations); material block: %s\n",
+                  result.converged ? "converged" : "NOT converged", result.history.size(),
+                  result.simulations, (std::filesystem::path(out_dir) / "material.json").c_str());
+      return result.converged ? rb::kExitOk : rb::dem::kExitNotConverged;
+    }
     auto reader = rb::CaseReader::from_file(case_file, sets);
     rb::Simulation sim(reader, rb::module_registry());
     if (*check) {

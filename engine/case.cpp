@@ -39,6 +39,39 @@ std::string fmt_number(double v) {
   return os.str();
 }
 
+// Replaces every object's "include": "file.json" by the members of that JSON object (path
+// relative to the including file); members written beside the include win.
+void resolve_includes(nlohmann::json& node, const std::filesystem::path& dir,
+                      const std::string& path, int depth) {
+  if (node.is_object()) {
+    if (auto it = node.find("include"); it != node.end()) {
+      const std::string where = join(path, "include");
+      if (!it->is_string())
+        throw InputError(where + ": must be the name of a JSON file, got " + show(*it));
+      if (depth > 8) throw InputError(where + ": includes nested more than 8 deep (a cycle?)");
+      const std::filesystem::path file = dir / it->get<std::string>();
+      std::ifstream in(file);
+      if (!in) throw InputError(where + ": cannot open " + file.string());
+      nlohmann::json inc;
+      try {
+        inc = nlohmann::json::parse(in, nullptr, true, /*ignore_comments=*/false);
+      } catch (const nlohmann::json::parse_error& e) {
+        throw InputError(where + ": " + file.string() + " is not valid JSON (" + e.what() + ")");
+      }
+      if (!inc.is_object())
+        throw InputError(where + ": " + file.string() + " must hold a JSON object {...}");
+      resolve_includes(inc, file.parent_path(), path, depth + 1);
+      node.erase("include");
+      for (auto& [k, v] : inc.items())
+        if (!node.contains(k)) node[k] = v;
+    }
+    for (auto& [k, v] : node.items()) resolve_includes(v, dir, join(path, k), depth);
+  } else if (node.is_array()) {
+    for (std::size_t k = 0; k < node.size(); ++k)
+      resolve_includes(node[k], dir, path + "[" + std::to_string(k) + "]", depth);
+  }
+}
+
 }  // namespace
 
 std::string Range::describe() const {
@@ -226,6 +259,7 @@ CaseReader CaseReader::from_file(const std::filesystem::path& file,
   } catch (const nlohmann::json::parse_error& e) {
     throw InputError(file.string() + ": not valid JSON (" + e.what() + ")");
   }
+  resolve_includes(doc, file.parent_path(), "", 0);
   for (const auto& o : overrides) apply_override(doc, o);
   return CaseReader(std::move(doc));
 }

@@ -3,6 +3,9 @@
 // has been read, any key that nobody read is reported as unknown, with the keys allowed at that
 // place listed (so a misspelt or wrongly-unitised key such as `radius_mm` is an error, never a
 // silent default). Keys named "comment" are allowed everywhere: they document the case.
+// An object may hold "include": "file.json" (relative to the including file): the members of
+// that file's object are merged in, those written beside the include taking precedence (e.g. a
+// material block written by `rockblast calibrate`).
 #include <cstdint>
 #include <filesystem>
 #include <limits>
