@@ -259,8 +259,9 @@ CaseReader CaseReader::from_file(const std::filesystem::path& file,
   } catch (const nlohmann::json::parse_error& e) {
     throw InputError(file.string() + ": not valid JSON (" + e.what() + ")");
   }
-  resolve_includes(doc, file.parent_path(), "", 0);
+  // Overrides first, so that one may set an include, or a key beside one (which then wins).
   for (const auto& o : overrides) apply_override(doc, o);
+  resolve_includes(doc, file.parent_path(), "", 0);
   return CaseReader(std::move(doc));
 }
 

@@ -5,7 +5,8 @@
 // silent default). Keys named "comment" are allowed everywhere: they document the case.
 // An object may hold "include": "file.json" (relative to the including file): the members of
 // that file's object are merged in, those written beside the include taking precedence (e.g. a
-// material block written by `rockblast calibrate`).
+// material block written by `rockblast calibrate`). Overrides (--set) apply before includes
+// are resolved, so they may set an include too (its path still relative to the case file).
 #include <cstdint>
 #include <filesystem>
 #include <limits>
