@@ -742,7 +742,7 @@ void DemModule::check_health(double t_s) {
   const auto& rock = materials_[0];
   const double floor_j = 1e-3 * static_cast<double>(n) * 0.5 * rock.nb_n_per_m *
                          rock.nb_n_per_m / rock.kn_pa;
-  const double total = kinetic_energy() + strain_energy() + dissipated_j_;
+  const double total = kinetic_energy() + strain_energy() + dissipated_energy();
   const double energy_err = (total - initial_energy_j_ - external_work_j_) /
                             std::max({initial_energy_j_, external_work_j_, total, floor_j});
   const bool energy_bad = !(energy_err < kEnergyLimit);
