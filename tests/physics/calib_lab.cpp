@@ -2,12 +2,12 @@
 // configs/calib-brazil-small.json, 20 mm), with the paper's 1x micro-parameters.
 //
 // Where the bands come from: the same cases on packing seeds 1..8 measured E = 46.3 +- 1.1 GPa,
-// nu = 0.153 +- 0.014, UCS = 24.4 +- 3.9 MPa, sigma_t = 4.9 +- 0.9 MPa (mean +- standard
+// nu = 0.153 +- 0.014, UCS = 24.8 +- 3.6 MPa, sigma_t = 4.9 +- 0.9 MPa (mean +- standard
 // deviation); the bands are the mean +- 3 sd of that seed-to-seed scatter. E also has a bound
 // from mechanics: no network can be stiffer than its affine (Voigt) estimate from the bonded
 // contacts, computed here from the specimen itself. The Brazilian split must lie along the
 // loaded diameter: a band of +-0.1 D around it holds 25 % of the disc, so uniform damage would
-// put 25 % of the broken bonds there; the eight seeds put 55..83 % there.
+// put 25 % of the broken bonds there; the eight seeds put 54..83 % there.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -83,11 +83,11 @@ TEST(CalibUniaxial, SmallSpecimenPropertiesInsideTheSeedBands) {
   EXPECT_TRUE(lab["peak_passed"].get<bool>());
   EXPECT_LT(e, e_voigt);
   EXPECT_GT(e, 42.9e9);
-  EXPECT_LT(e, 49.6e9);
+  EXPECT_LT(e, 49.7e9);
   EXPECT_GT(nu, 0.111);
   EXPECT_LT(nu, 0.195);
-  EXPECT_GT(ucs, 12.6e6);
-  EXPECT_LT(ucs, 36.2e6);
+  EXPECT_GT(ucs, 13.9e6);
+  EXPECT_LT(ucs, 35.7e6);
   // Secant and tangent agree before the peak (no seating toe: the platens are seated).
   EXPECT_NEAR(lab["tangent_youngs_modulus_pa"].get<double>() / e, 1.0, 0.02);
   EXPECT_GT(lab["cracks_at_peak"].get<double>(), 0.0);
