@@ -7,6 +7,7 @@ bench/RESULTS.md.
         seeds: E, nu, UCS, sigma_t with mean and spread, against the paper and the granite.
     /usr/bin/python3 tools/calib_study.py rate [--out DIR] [--rates 2 1 0.5]
         the same tests at several loading rates: change of the peak when the rate is halved.
+    --set key=value (repeatable) is passed to every run, e.g. --set modules.dem.local_damping=0.7.
 
 Runs build/bin/rockblast; every run keeps its folder (result.h5, summary.json, calibration.png).
 """
@@ -53,7 +54,7 @@ def mean_sd(v):
 def seeds(args):
     rows = []
     for seed in args.seeds:
-        s = [f"modules.dem.specimen.seed={seed}"]
+        s = [f"modules.dem.specimen.seed={seed}"] + args.set
         u = run("calib-ucs.json", os.path.join(args.out, f"ucs-seed{seed}"), args.threads, s)
         b = run("calib-brazil.json", os.path.join(args.out, f"brazil-seed{seed}"), args.threads, s)
         d = check("calib-ucs.json", args.threads, s)["modules"]["dem"]
@@ -86,7 +87,7 @@ def seeds(args):
 def rate(args):
     rows = []
     for r in args.rates:
-        s = [f"modules.dem.lab_test.strain_rate_per_s={r}", f"time.end_s={0.02 / r}"]
+        s = [f"modules.dem.lab_test.strain_rate_per_s={r}", f"time.end_s={0.02 / r}"] + args.set
         u = run("calib-ucs.json", os.path.join(args.out, f"ucs-rate{r:g}"), args.threads, s)
         b = run("calib-brazil.json", os.path.join(args.out, f"brazil-rate{r:g}"), args.threads, s)
         lu, lb = u["modules"]["dem"]["lab_test"], b["modules"]["dem"]["lab_test"]
@@ -117,6 +118,7 @@ def main():
     ap.add_argument("--threads", type=int, default=2)
     ap.add_argument("--seeds", type=int, nargs="+", default=[1, 2, 3])
     ap.add_argument("--rates", type=float, nargs="+", default=[2.0, 1.0, 0.5])
+    ap.add_argument("--set", action="append", default=[], help="override for every run")
     args = ap.parse_args()
     os.makedirs(args.out, exist_ok=True)
     {"seeds": seeds, "rate": rate}[args.study](args)

@@ -51,21 +51,22 @@ def main():
     data = [load(r) for r in args.runs]
     kind = data[0][1]["kind"]
     fig, ax = plt.subplots(1, 3, figsize=(16, 5.2))
-    for run, (summary, lab, curve, cracks, disks) in zip(args.runs, data):
+    for k, (run, (summary, lab, curve, cracks, disks)) in enumerate(zip(args.runs, data)):
         label = label_of(run, lab)
         e = curve["axial_strain"] * 1e3
         s = curve["stress_pa"] * 1e-6
+        line, = ax[0].plot(e, s, label=label)
         if kind == "uniaxial":
-            line, = ax[0].plot(e, s, label=f"axial, {label}")
             ax[0].plot(-curve["lateral_strain"] * 1e3, s, "--", color=line.get_color(),
-                       label="lateral (plotted as -strain)")
-        else:
-            ax[0].plot(e, s, label=label)
-        ax[1].plot(e, curve["tensile_cracks"], label=f"tensile, {label}")
-        ax[1].plot(e, curve["shear_cracks"], "--", label=f"shear, {label}")
+                       label="lateral strain (as -strain)" if k == 0 else None)
+        ax[1].plot(e, curve["tensile_cracks"], color=line.get_color(),
+                   label=f"tensile, {label}")
+        if curve["shear_cracks"].max() > 0:
+            ax[1].plot(e, curve["shear_cracks"], ":", color=line.get_color(),
+                       label=f"shear, {label}")
     summary, lab, curve, cracks, disks = data[0]
     if kind == "uniaxial":
-        ax[0].set_xlabel("strain (1e-3): axial > 0, lateral < 0")
+        ax[0].set_xlabel("strain (1e-3): axial > 0, lateral (dashed) < 0")
         ax[0].set_ylabel("axial stress (MPa)")
         title = (f"UCS {lab['ucs_pa'] * 1e-6:.1f} MPa, E50 {lab['youngs_modulus_pa'] * 1e-9:.1f} GPa,"
                  f" nu50 {lab['poissons_ratio']:.3f}")
@@ -78,7 +79,7 @@ def main():
     ax[0].grid(alpha=0.3)
     ax[0].legend(fontsize=7)
     ax[1].set_xlabel("axial strain (1e-3)" if kind == "uniaxial" else "diametral strain (1e-3)")
-    ax[1].set_ylabel("cracks (broken bonds)")
+    ax[1].set_ylabel("cracks (broken bonds; no shear crack unless shown)")
     ax[1].grid(alpha=0.3)
     ax[1].legend(fontsize=7)
     # Crack map over the final disks.
