@@ -39,8 +39,9 @@ int main(int argc, char** argv) {
   check->add_option("--dot", dot_file, "also write the step graph as Graphviz DOT to this file");
 
   auto* calibrate = app.add_subcommand(
-      "calibrate", "find rock micro-parameters (kn, ks, nb, sb) for target E, nu, sigma_t (UCS) "
-                   "by numerical uniaxial and Brazilian tests");
+      "calibrate",
+      "find rock micro-parameters (kn, ks, nb, sb) for target E, nu, sigma_t (UCS) "
+      "by numerical uniaxial and Brazilian tests");
   calibrate->add_option("targets", case_file, "targets file (JSON, see modules/dem/CALIBRATION.md)")
       ->required();
   calibrate->add_option("--out", out_dir, "output folder (material.json, calibration.json, runs/)")
@@ -64,14 +65,16 @@ int main(int argc, char** argv) {
       if (log_level == "info") spdlog::set_level(spdlog::level::warn);  // one line per iteration
       int k = 0;
       const auto result = rb::dem::calibrate(
-          request, rb::module_registry(), out_dir, threads, [&](const rb::dem::CalibrationIteration& it) {
+          request, rb::module_registry(), out_dir, threads,
+          [&](const rb::dem::CalibrationIteration& it) {
             const auto& m = it.material;
             const auto& me = it.measured;
-            std::printf("iteration %d: kn %.4g Pa, ks %.4g Pa, nb %.4g N/m, sb %.4g N/m -> E %.2f GPa, "
-                        "nu %.4f, sigma_t %.3f MPa, UCS %.1f MPa; worst miss %.1f %% (%.0f s)\n",
-                        ++k, m.kn_pa, m.ks_pa, m.nb_n_per_m, m.sb_n_per_m, me.youngs_modulus_pa * 1e-9,
-                        me.poissons_ratio, me.tensile_strength_pa * 1e-6, me.ucs_pa * 1e-6,
-                        100 * it.worst_error, it.wall_s);
+            std::printf(
+                "iteration %d: kn %.4g Pa, ks %.4g Pa, nb %.4g N/m, sb %.4g N/m -> E %.2f GPa, "
+                "nu %.4f, sigma_t %.3f MPa, UCS %.1f MPa; worst miss %.1f %% (%.0f s)\n",
+                ++k, m.kn_pa, m.ks_pa, m.nb_n_per_m, m.sb_n_per_m, me.youngs_modulus_pa * 1e-9,
+                me.poissons_ratio, me.tensile_strength_pa * 1e-6, me.ucs_pa * 1e-6,
+                100 * it.worst_error, it.wall_s);
             std::fflush(stdout);
           });
       std::printf("%s after %zu iterations (%d simulations); material block: %s\n",

@@ -5,13 +5,12 @@
 //    (50 mm, ~2,700 disks) tests from the first step to their automatic stop past the peak, on
 //    1 and 2 threads: wall time, steps, ns per disk-step and the measured figures.
 #include <benchmark/benchmark.h>
+#include <spdlog/spdlog.h>
+#include <tbb/global_control.h>
 
 #include <chrono>
 #include <cstdio>
 #include <cstring>
-
-#include <spdlog/spdlog.h>
-#include <tbb/global_control.h>
 
 #include "engine/simulation.hpp"
 #include "modules/dem/dem_module.hpp"
@@ -53,11 +52,10 @@ void BM_Calib(benchmark::State& st, int which) {
     else
       s.advance();
   }
-  st.counters["ns_per_disk"] = benchmark::Counter(
-      static_cast<double>(st.iterations()) * s.dem().entities() * 1e-9,
-      benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
-  st.counters["wall_contacts"] =
-      static_cast<double>(walls[0].disk.size() + walls[1].disk.size());
+  st.counters["ns_per_disk"] =
+      benchmark::Counter(static_cast<double>(st.iterations()) * s.dem().entities() * 1e-9,
+                         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  st.counters["wall_contacts"] = static_cast<double>(walls[0].disk.size() + walls[1].disk.size());
 }
 
 BENCHMARK_CAPTURE(BM_Calib, platens, 0)->Arg(1)->Arg(2)->Unit(benchmark::kMicrosecond);

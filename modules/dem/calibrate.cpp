@@ -32,9 +32,10 @@ std::string two_digits(int k) {
 ContactMaterial material_from_json(const nlohmann::json& c, const std::string& where) {
   auto get = [&](const char* key) {
     if (!c.is_object() || !c.contains(key) || !c[key].is_number())
-      throw InputError(where + "." + key + ": missing; the calibration starts from a complete "
-                                           "contact block (kn_pa, ks_pa, normal_bond_n_per_m, "
-                                           "shear_bond_n_per_m, friction)");
+      throw InputError(where + "." + key +
+                       ": missing; the calibration starts from a complete "
+                       "contact block (kn_pa, ks_pa, normal_bond_n_per_m, "
+                       "shear_bond_n_per_m, friction)");
     return c[key].get<double>();
   };
   ContactMaterial m;
@@ -229,17 +230,18 @@ CalibrationResult calibrate(const CalibrationRequest& req, const ModuleRegistry&
   // and the record of the runs.
   nlohmann::json mat = material_json(result.material);
   const auto& me = result.measured;
-  mat["comment"] =
-      std::string(result.converged ? "Found" : "NOT converged: last tried") +
-      " by rockblast calibrate in " + std::to_string(result.history.size()) +
-      " iterations (" + std::to_string(result.simulations) + " simulations): measured E = " +
-      fmt(me.youngs_modulus_pa * 1e-9) + " GPa, nu = " + fmt(me.poissons_ratio, 3) +
-      ", sigma_t = " + fmt(me.tensile_strength_pa * 1e-6) + " MPa, UCS = " +
-      fmt(me.ucs_pa * 1e-6) + " MPa, against targets E = " + fmt(tg.youngs_modulus_pa * 1e-9) +
-      " GPa, nu = " + fmt(tg.poissons_ratio, 3) + ", sigma_t = " +
-      fmt(tg.tensile_strength_pa * 1e-6) + " MPa" +
-      (with_ucs ? ", UCS = " + fmt(tg.ucs_pa * 1e-6) + " MPa" : std::string()) +
-      " (tolerance " + fmt(100 * req.tolerance, 3) + " %).";
+  mat["comment"] = std::string(result.converged ? "Found" : "NOT converged: last tried") +
+                   " by rockblast calibrate in " + std::to_string(result.history.size()) +
+                   " iterations (" + std::to_string(result.simulations) +
+                   " simulations): measured E = " + fmt(me.youngs_modulus_pa * 1e-9) +
+                   " GPa, nu = " + fmt(me.poissons_ratio, 3) +
+                   ", sigma_t = " + fmt(me.tensile_strength_pa * 1e-6) +
+                   " MPa, UCS = " + fmt(me.ucs_pa * 1e-6) +
+                   " MPa, against targets E = " + fmt(tg.youngs_modulus_pa * 1e-9) +
+                   " GPa, nu = " + fmt(tg.poissons_ratio, 3) +
+                   ", sigma_t = " + fmt(tg.tensile_strength_pa * 1e-6) + " MPa" +
+                   (with_ucs ? ", UCS = " + fmt(tg.ucs_pa * 1e-6) + " MPa" : std::string()) +
+                   " (tolerance " + fmt(100 * req.tolerance, 3) + " %).";
   std::ofstream(out_dir / "material.json") << mat.dump(2) << "\n";
   nlohmann::json rec;
   rec["converged"] = result.converged;

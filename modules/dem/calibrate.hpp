@@ -13,10 +13,9 @@
 // Jacobian, and sets kn = E*/g, nb = sigma_t*/s. Without a UCS target beta is kept.
 #include <filesystem>
 #include <functional>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "engine/module.hpp"
 #include "modules/dem/contact_law.hpp"

@@ -88,8 +88,8 @@ LabTest::LabTest(const CaseNode& n, const DiskStore& disks, const SpecimenShape&
   bottom.ay = bottom.by = y0 - 0.01 * span;
   top.ay = top.by = y1 + 0.01 * span;
   bottom.material = top.material = platen;
-  const double seat_half =
-      kind_ == Kind::kUniaxial ? std::numeric_limits<double>::infinity()
+  const double seat_half = kind_ == Kind::kUniaxial
+                               ? std::numeric_limits<double>::infinity()
                                : 0.5 * w0_ * std::sin(0.5 * jaw_arc_deg_ * kPi / 180.0);
   bottom_ = walls.add(bottom, disks, true, true, seat_half, n.path());
   top_ = walls.add(top, disks, true, true, seat_half, n.path());
@@ -136,8 +136,7 @@ void LabTest::record(const DiskStore& disks, std::uint64_t epoch, const Walls& w
     epoch_ = epoch;
   }
   if (block_steps_ == 0)
-    block_steps_ = std::max<std::int64_t>(
-        1, std::llround(record_strain_ / (strain_rate_ * dt_s)));
+    block_steps_ = std::max<std::int64_t>(1, std::llround(record_strain_ / (strain_rate_ * dt_s)));
   const Wall& bot = walls[bottom_];
   const Wall& top = walls[top_];
   LabCurvePoint p;
@@ -145,8 +144,8 @@ void LabTest::record(const DiskStore& disks, std::uint64_t epoch, const Walls& w
   const double h = h0_ + top.dy - bot.dy;
   p.axial_strain = (h0_ - h) / h0_;
   p.force_n_per_m = 0.5 * (top.force_y - bot.force_y);
-  p.stress_pa = kind_ == Kind::kUniaxial ? p.force_n_per_m / w0_
-                                         : 2.0 * p.force_n_per_m / (kPi * h0_);
+  p.stress_pa =
+      kind_ == Kind::kUniaxial ? p.force_n_per_m / w0_ : 2.0 * p.force_n_per_m / (kPi * h0_);
   if (kind_ == Kind::kUniaxial) {
     double left = 0, right = 0;
     for (std::size_t k = 0; k < left_id_.size(); ++k)
@@ -183,25 +182,24 @@ void LabTest::record(const DiskStore& disks, std::uint64_t epoch, const Walls& w
   if (stop_reason_.empty() && peak > 0 && avg.stress_pa < stop_fraction_ * peak &&
       tensile + shear >= min_cracks_) {
     stop_reason_ = std::string("dem.lab_test: the ") +
-                   (kind_ == Kind::kUniaxial ? "axial stress" : "Brazilian load") +
-                   " fell below " + fmt(100 * stop_fraction_, 3) + " % of its peak (" +
-                   fmt(peak * 1e-6) + " MPa at strain " + fmt(curve_[peak_].axial_strain) + ")";
+                   (kind_ == Kind::kUniaxial ? "axial stress" : "Brazilian load") + " fell below " +
+                   fmt(100 * stop_fraction_, 3) + " % of its peak (" + fmt(peak * 1e-6) +
+                   " MPa at strain " + fmt(curve_[peak_].axial_strain) + ")";
   }
 }
 
 void LabTest::declare_output(ResultFile& out) {
   out.add_series_column("dem.lab.axial_strain", "1");
-  out.add_series_column(kind_ == Kind::kUniaxial ? "dem.lab.axial_stress_pa"
-                                                 : "dem.lab.tensile_stress_pa",
-                        "Pa");
+  out.add_series_column(
+      kind_ == Kind::kUniaxial ? "dem.lab.axial_stress_pa" : "dem.lab.tensile_stress_pa", "Pa");
   out.add_series_column("dem.lab.lateral_strain", "1");
   out.add_series_column("dem.lab.platen_force_n_per_m", "N/m");
   log_ = out.add_log("lab_curve");
   for (const auto& [name, unit] : std::vector<std::pair<std::string, std::string>>{
            {"time_s", "s"},
            {"axial_strain", "1"},
-           {"stress_pa", kind_ == Kind::kUniaxial ? "Pa (axial stress)"
-                                                  : "Pa (2F/(pi D t), Brazilian)"},
+           {"stress_pa",
+            kind_ == Kind::kUniaxial ? "Pa (axial stress)" : "Pa (2F/(pi D t), Brazilian)"},
            {"lateral_strain", "1"},
            {"platen_force_n_per_m", "N/m"},
            {"tensile_cracks", "1"},

@@ -23,10 +23,9 @@
 // the step-to-step ringing of the platen force without a lag in strain.
 #include <cstdint>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "engine/case.hpp"
 #include "engine/stores.hpp"

@@ -51,13 +51,11 @@ std::vector<std::pair<std::uint32_t, double>> exposed_disks(const DiskStore& dis
     // Only disks within rmax along the line can cross the ray.
     for (std::size_t b = a; b-- > 0 && c.s - near[b].s < rmax && !blocked;) {
       const double e = c.s - near[b].s;
-      if (e < near[b].r)
-        blocked = near[b].depth - std::sqrt(near[b].r * near[b].r - e * e) < gap;
+      if (e < near[b].r) blocked = near[b].depth - std::sqrt(near[b].r * near[b].r - e * e) < gap;
     }
     for (std::size_t b = a + 1; b < near.size() && near[b].s - c.s < rmax && !blocked; ++b) {
       const double e = near[b].s - c.s;
-      if (e < near[b].r)
-        blocked = near[b].depth - std::sqrt(near[b].r * near[b].r - e * e) < gap;
+      if (e < near[b].r) blocked = near[b].depth - std::sqrt(near[b].r * near[b].r - e * e) < gap;
     }
     if (!blocked) out.emplace_back(c.k, std::max(gap, 0.0));
   }
@@ -89,8 +87,8 @@ void Walls::read(const CaseNode& node, const ContactMaterial& rock, const DiskSt
     w.material.friction = n.number_or("friction", rock.friction, non_negative());
     const bool snap = n.boolean_or("snap_to_specimen", false);
     const bool seat = n.boolean_or("seat", false);
-    const double half = n.number_or("seat_half_width_m", std::numeric_limits<double>::infinity(),
-                                    positive());
+    const double half =
+        n.number_or("seat_half_width_m", std::numeric_limits<double>::infinity(), positive());
     if (!seat && n.has("seat_half_width_m"))
       n.fail("seat_half_width_m", "only applies with \"seat\": true");
     if (std::hypot(w.bx - w.ax, w.by - w.ay) <= 0)
@@ -155,8 +153,8 @@ std::size_t Walls::add(Wall w, const DiskStore& disks, bool snap, bool seat,
     const double sign = (-w.ny) * w.ux + w.nx * w.uy;  // +1 or -1
     const double s_mid = sign * mid;
     const double half = std::min(seat_half_width_m, 0.5 * w.length_m);
-    const auto faced = exposed_disks(disks, w.ax, w.ay, w.nx, w.ny, s_mid - half, s_mid + half,
-                                     6.0 * rmax);
+    const auto faced =
+        exposed_disks(disks, w.ax, w.ay, w.nx, w.ny, s_mid - half, s_mid + half, 6.0 * rmax);
     for (const auto& [k, gap] : faced) w.seats.emplace_back(disks.id[k], gap);
     std::sort(w.seats.begin(), w.seats.end());
     if (w.seats.empty())
@@ -198,8 +196,9 @@ void Walls::rebuild(const DiskStore& disks, double skin_m) {
       disk.push_back(k);
       disk_id.push_back(disks.id[k]);
       seat.push_back(g0);
-      auto it = std::lower_bound(order.begin(), order.end(), disks.id[k],
-                                 [&](std::uint32_t c, std::uint32_t id) { return w.disk_id[c] < id; });
+      auto it =
+          std::lower_bound(order.begin(), order.end(), disks.id[k],
+                           [&](std::uint32_t c, std::uint32_t id) { return w.disk_id[c] < id; });
       if (it != order.end() && w.disk_id[*it] == disks.id[k]) {
         fn.push_back(w.fn[*it]);
         fs.push_back(w.fs[*it]);

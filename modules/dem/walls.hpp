@@ -51,16 +51,16 @@ struct Wall {
   double ax = 0, ay = 0, bx = 0, by = 0;  // end points at t = 0, m
   double vx = 0, vy = 0;                  // velocity once the ramp is over, m/s
   double ramp_time_s = 0.0;
-  ContactMaterial material;               // kn, ks, friction; bond strengths unused
+  ContactMaterial material;  // kn, ks, friction; bond strengths unused
 
   // Derived at set-up.
-  double ux = 1, uy = 0, length_m = 0;  // unit direction a -> b, length
-  double nx = 0, ny = 1;                // unit normal pointing into the specimen
+  double ux = 1, uy = 0, length_m = 0;                  // unit direction a -> b, length
+  double nx = 0, ny = 1;                                // unit normal pointing into the specimen
   std::vector<std::pair<std::uint32_t, double>> seats;  // (disk id, seat gap g0 in m), by id
 
   // State at the current time.
-  double dx = 0, dy = 0;          // displacement from the initial position, m
-  double dx_ref = 0, dy_ref = 0;  // displacement at the last candidate rebuild
+  double dx = 0, dy = 0;            // displacement from the initial position, m
+  double dx_ref = 0, dy_ref = 0;    // displacement at the last candidate rebuild
   double force_x = 0, force_y = 0;  // force of the disks on the wall, N/m (fixed-order sum)
 
   // Candidate contacts, sorted by disk index.

@@ -2,10 +2,9 @@
 // by the model itself at known micro-parameters must be met within 3 % from the paper's 1x
 // start, in a few iterations, and the material block it writes must be usable by a case.
 #include <gtest/gtest.h>
+#include <spdlog/spdlog.h>
 
 #include <cmath>
-
-#include <spdlog/spdlog.h>
 
 #include "modules/dem/calibrate.hpp"
 #include "support/cli.hpp"
@@ -27,16 +26,17 @@ TEST(CalibCalibrate, ConvergesOnTargetsMadeAtKnownMicroParameters) {
   // The hidden answer: stiffer in shear relative to normal, softer, stronger than the start.
   const ContactMaterial hidden{4.5e10, 0.40 * 4.5e10, 16e3, 160e3, 0.5};
   const auto dir = rb::test::scratch("calib-loop");
-  const CalibrationMeasure t = measure_material(req, hidden, module_registry(),
-                                                dir / "hidden-uniaxial", dir / "hidden-brazilian", 2);
+  const CalibrationMeasure t = measure_material(
+      req, hidden, module_registry(), dir / "hidden-uniaxial", dir / "hidden-brazilian", 2);
   req.targets = {t.youngs_modulus_pa, t.poissons_ratio, t.tensile_strength_pa, 0.0};
   std::printf("targets: E %.2f GPa, nu %.4f, sigma_t %.3f MPa\n", t.youngs_modulus_pa * 1e-9,
               t.poissons_ratio, t.tensile_strength_pa * 1e-6);
   const CalibrationResult r = calibrate(req, module_registry(), dir, 2, [](const auto& it) {
-    std::printf("  kn %.4g ks/kn %.4f nb %.4g -> E %.2f GPa nu %.4f sigma_t %.3f MPa (miss %.1f %%)\n",
-                it.material.kn_pa, it.material.ks_pa / it.material.kn_pa, it.material.nb_n_per_m,
-                it.measured.youngs_modulus_pa * 1e-9, it.measured.poissons_ratio,
-                it.measured.tensile_strength_pa * 1e-6, 100 * it.worst_error);
+    std::printf(
+        "  kn %.4g ks/kn %.4f nb %.4g -> E %.2f GPa nu %.4f sigma_t %.3f MPa (miss %.1f %%)\n",
+        it.material.kn_pa, it.material.ks_pa / it.material.kn_pa, it.material.nb_n_per_m,
+        it.measured.youngs_modulus_pa * 1e-9, it.measured.poissons_ratio,
+        it.measured.tensile_strength_pa * 1e-6, 100 * it.worst_error);
   });
   ASSERT_TRUE(r.converged);
   EXPECT_LE(r.history.size(), 6u);

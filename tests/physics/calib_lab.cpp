@@ -9,11 +9,10 @@
 // loaded diameter: a band of +-0.1 D around it holds 25 % of the disc, so uniform damage would
 // put 25 % of the broken bonds there; the eight seeds put 54..83 % there.
 #include <gtest/gtest.h>
+#include <spdlog/spdlog.h>
 
 #include <cmath>
 #include <numbers>
-
-#include <spdlog/spdlog.h>
 
 #include "support/cli.hpp"
 #include "support/sim.hpp"
@@ -45,7 +44,8 @@ nlohmann::json run_case(const std::string& rel, const std::vector<std::string>& 
       const double an[3] = {nx * nx, ny * ny, nx * ny};
       const double at[3] = {-nx * ny, nx * ny, 0.5 * (nx * nx - ny * ny)};
       for (int i = 0; i < 3; ++i)
-        for (int j = 0; j < 3; ++j) C[i][j] += l2 * (m.kn_pa * an[i] * an[j] + m.ks_pa * at[i] * at[j]);
+        for (int j = 0; j < 3; ++j)
+          C[i][j] += l2 * (m.kn_pa * an[i] * an[j] + m.ks_pa * at[i] * at[j]);
     }
     const double area = dem.lab_test()->initial_height_m() * dem.lab_test()->initial_width_m();
     for (auto& row : C)
@@ -71,13 +71,15 @@ const nlohmann::json& lab_of(const nlohmann::json& summary) {
 TEST(CalibUniaxial, SmallSpecimenPropertiesInsideTheSeedBands) {
   spdlog::set_level(spdlog::level::warn);
   double e_voigt = 0, nu_voigt = 0;
-  const auto s = run_case("configs/calib-ucs-small.json", {}, "calib-ucs-small", &e_voigt, &nu_voigt);
+  const auto s =
+      run_case("configs/calib-ucs-small.json", {}, "calib-ucs-small", &e_voigt, &nu_voigt);
   const auto& lab = lab_of(s);
   const double e = lab["youngs_modulus_pa"], nu = lab["poissons_ratio"], ucs = lab["ucs_pa"];
-  std::printf("uniaxial (small): E50 = %.2f GPa (affine bound %.2f), nu50 = %.4f (affine %.4f), "
-              "UCS = %.2f MPa, %d steps, energy balance %.2e\n",
-              e * 1e-9, e_voigt * 1e-9, nu, nu_voigt, ucs * 1e-6, s["steps"].get<int>(),
-              s["modules"]["dem"]["energy_balance_error"].get<double>());
+  std::printf(
+      "uniaxial (small): E50 = %.2f GPa (affine bound %.2f), nu50 = %.4f (affine %.4f), "
+      "UCS = %.2f MPa, %d steps, energy balance %.2e\n",
+      e * 1e-9, e_voigt * 1e-9, nu, nu_voigt, ucs * 1e-6, s["steps"].get<int>(),
+      s["modules"]["dem"]["energy_balance_error"].get<double>());
   ASSERT_TRUE(s.contains("stop_reason")) << "the test must stop by itself past the peak";
   EXPECT_EQ(s["status"], "completed");
   EXPECT_TRUE(lab["peak_passed"].get<bool>());
@@ -118,8 +120,8 @@ TEST(CalibUniaxial, HalvingTheLoadingRateChangesThePeakByLessThanTwoPercent) {
                              {"modules.dem.lab_test.strain_rate_per_s=0.5"}, "calib-rate-slow");
   const double a = lab_of(fast)["ucs_pa"], b = lab_of(slow)["ucs_pa"];
   const double ea = lab_of(fast)["youngs_modulus_pa"], eb = lab_of(slow)["youngs_modulus_pa"];
-  std::printf("UCS at 1/s %.3f MPa, at 0.5/s %.3f MPa (%+.2f %%); E %+.2f %%\n", a * 1e-6,
-              b * 1e-6, 100 * (b / a - 1), 100 * (eb / ea - 1));
+  std::printf("UCS at 1/s %.3f MPa, at 0.5/s %.3f MPa (%+.2f %%); E %+.2f %%\n", a * 1e-6, b * 1e-6,
+              100 * (b / a - 1), 100 * (eb / ea - 1));
   EXPECT_LT(std::abs(b / a - 1), 0.02);
   EXPECT_LT(std::abs(eb / ea - 1), 0.01);
 }

@@ -17,12 +17,11 @@
 // (as in dem_wave_speed.cpp) reads 2.5-3.6 % faster at its half peak: at a wavelength of four
 // disk diameters the lattice is dispersive and the pulse's leading edge runs ahead.
 #include <gtest/gtest.h>
+#include <spdlog/spdlog.h>
 
 #include <cmath>
 #include <numbers>
 #include <vector>
-
-#include <spdlog/spdlog.h>
 
 #include "support/cli.hpp"
 #include "support/sim.hpp"
@@ -45,11 +44,11 @@ struct Wave {
 // arrives; the arrival at each height is the time its mean vertical velocity reaches v/2
 // (front time + ramp_s/2), and the speed the slope of height against arrival.
 Wave measured_wave(int seed, double level = 0.5) {
-  auto doc = CaseReader::from_file(rb::test::source_path("configs/calib-ucs.json"),
-                                   {"modules.dem.specimen.seed=" + std::to_string(seed),
-                                    "modules.dem.contact.strength_factor=1000",
-                                    "modules.dem.local_damping=0", "time.end_s=1",
-                                    "output.frame_interval_s=0"})
+  auto doc = CaseReader::from_file(
+                 rb::test::source_path("configs/calib-ucs.json"),
+                 {"modules.dem.specimen.seed=" + std::to_string(seed),
+                  "modules.dem.contact.strength_factor=1000", "modules.dem.local_damping=0",
+                  "time.end_s=1", "output.frame_interval_s=0"})
                  .json();
   const double v = 0.5, ramp_s = 2e-6;
   doc["modules"]["dem"].erase("lab_test");
@@ -114,13 +113,14 @@ Wave measured_wave(int seed, double level = 0.5) {
 std::pair<double, double> static_moduli(int seed) {
   auto reader = CaseReader::from_file(
       rb::test::source_path("configs/calib-ucs.json"),
-      {"modules.dem.specimen.seed=" + std::to_string(seed), "modules.dem.contact.strength_factor=1000",
-       "time.end_s=3e-4", "output.frame_interval_s=0"});
+      {"modules.dem.specimen.seed=" + std::to_string(seed),
+       "modules.dem.contact.strength_factor=1000", "time.end_s=3e-4", "output.frame_interval_s=0"});
   Simulation sim(reader, module_registry());
   const auto summary = sim.run(rb::test::scratch("calib-wave-ucs-" + std::to_string(seed)), 2);
   const auto& lab = summary["modules"]["dem"]["lab_test"];
   EXPECT_EQ(summary["modules"]["dem"]["tensile_cracks"].get<int>(), 0);
-  return {lab["tangent_youngs_modulus_pa"].get<double>(), lab["tangent_poissons_ratio"].get<double>()};
+  return {lab["tangent_youngs_modulus_pa"].get<double>(),
+          lab["tangent_poissons_ratio"].get<double>()};
 }
 
 }  // namespace
@@ -134,13 +134,15 @@ TEST(CalibWaveSpeed, PWaveSpeedMatchesTheMeasuredStaticModuliWithinThreePercent)
   const double m2d = e / (1 - nu * nu);
   const double m3d = e * (1 - nu) / ((1 + nu) * (1 - 2 * nu));
   const double c2d = std::sqrt(m2d / rho_bulk);
-  std::printf("static: E = %.2f GPa, nu = %.4f; specimen solid fraction %.4f (bulk density %.0f "
-              "kg/m^3)\n",
-              e * 1e-9, nu, w.solid_fraction, rho_bulk);
-  std::printf("P-wave: measured %.0f m/s; sqrt(E/((1-nu^2) rho_bulk)) = %.0f m/s (%+.2f %%); with "
-              "the 3D formula %.0f m/s; with the disk density %.0f m/s\n",
-              w.speed_m_per_s, c2d, 100 * (w.speed_m_per_s / c2d - 1),
-              std::sqrt(m3d / rho_bulk), std::sqrt(m2d / kRho));
+  std::printf(
+      "static: E = %.2f GPa, nu = %.4f; specimen solid fraction %.4f (bulk density %.0f "
+      "kg/m^3)\n",
+      e * 1e-9, nu, w.solid_fraction, rho_bulk);
+  std::printf(
+      "P-wave: measured %.0f m/s; sqrt(E/((1-nu^2) rho_bulk)) = %.0f m/s (%+.2f %%); with "
+      "the 3D formula %.0f m/s; with the disk density %.0f m/s\n",
+      w.speed_m_per_s, c2d, 100 * (w.speed_m_per_s / c2d - 1), std::sqrt(m3d / rho_bulk),
+      std::sqrt(m2d / kRho));
   RecordProperty("p_wave_speed_m_per_s", std::to_string(w.speed_m_per_s));
   RecordProperty("predicted_m_per_s", std::to_string(c2d));
   EXPECT_NEAR(w.speed_m_per_s / c2d, 1.0, 0.03);

@@ -111,14 +111,14 @@ TEST(Walls, SeatedCapTouchesAnExposedDiskAtItsInitialGap) {
   // Two disks over the floor: one 40 um above it, one 120 um above it; a third sits on top of
   // the first, shadowed by it. Snapping brings the floor to the lowest disk; seating caps both
   // exposed disks at their gaps, so the floor rising by 1e-7 loads both by kn*1e-7.
-  DiskStore d = disks_at({{{-1e-3, kR + 40e-6, kR}}, {{1e-3, kR + 120e-6, kR}},
-                          {{-1e-3, 3 * kR + 40e-6, kR}}});
+  DiskStore d = disks_at(
+      {{{-1e-3, kR + 40e-6, kR}}, {{1e-3, kR + 120e-6, kR}}, {{-1e-3, 3 * kR + 40e-6, kR}}});
   Walls walls;
   Wall w = floor_wall(1e-3);
   w.ay = w.by = -1e-3;
   walls.add(w, d, true, true, 1.0, "test");
-  EXPECT_NEAR(walls[0].ay, 40e-6, 1e-12);                 // snapped onto disk 0
-  ASSERT_EQ(walls[0].seats.size(), 2u);                   // disk 2 is shadowed by disk 0
+  EXPECT_NEAR(walls[0].ay, 40e-6, 1e-12);  // snapped onto disk 0
+  ASSERT_EQ(walls[0].seats.size(), 2u);    // disk 2 is shadowed by disk 0
   EXPECT_EQ(walls[0].seats[0].first, 0u);
   EXPECT_NEAR(walls[0].seats[0].second, 0.0, 1e-12);
   EXPECT_EQ(walls[0].seats[1].first, 1u);
