@@ -44,7 +44,9 @@ void BM_Calib(benchmark::State& st, int which) {
   tbb::global_control c(tbb::global_control::max_allowed_parallelism, st.range(0));
   auto& s = shared();
   while (s.step < 2000) s.advance();  // platens moving and loaded
-  auto& walls = const_cast<dem::Walls&>(s.dem().walls());
+  // The platen stage runs on a copy, so that repeating it does not wind up the contacts'
+  // shear springs of the simulation the whole-step benchmark continues.
+  dem::Walls walls = s.dem().walls();
   const double dt = s.sim.time().dt_s;
   for (auto _ : st) {
     if (which == 0)

@@ -54,8 +54,10 @@ LabTest::LabTest(const CaseNode& n, const DiskStore& disks, const SpecimenShape&
   stop_fraction_ = n.number_or("stop_below_fraction_of_peak", 0.7, {0.0, 1.0, true, true});
   min_cracks_ = static_cast<std::size_t>(n.integer_or("min_cracks_before_stop", 20, at_least(0)));
   record_strain_ = n.number_or("record_strain_step", 2e-6, positive());
-  if (kind_ == Kind::kBrazilian)
+  if (kind_ == Kind::kBrazilian) {
     jaw_arc_deg_ = n.number_or("jaw_arc_deg", 10.0, {0.0, 90.0, true, false});
+    failure_drop_ = n.number_or("failure_drop_fraction", 0.05, {0.0, 1.0, true, true});
+  }
 
   double x0 = std::numeric_limits<double>::infinity(), x1 = -x0, y0 = x0, y1 = -x0, rmax = 0;
   for (std::size_t k = 0; k < disks.size(); ++k) {
@@ -281,9 +283,29 @@ nlohmann::json LabTest::results(const DiskStore& disks, const ContactStore& cont
         {"lateral_strain",
          "mean x-displacement of the disks exposed on each side, middle half of the height"}};
   } else {
+    // The failure load is the first maximum after which the load falls by more than
+    // failure_drop_fraction: the central split. A disc whose first split arrests can carry
+    // more afterwards, wedged between the jaws, but that is no longer its tensile strength
+    // (and taking the later maximum would make sigma_t jump between realisations).
+    std::size_t fail = peak_;
+    double top = -std::numeric_limits<double>::infinity();
+    std::size_t at = 0;
+    for (std::size_t k = 0; k < curve_.size(); ++k) {
+      if (curve_[k].stress_pa > top) {
+        top = curve_[k].stress_pa;
+        at = k;
+      } else if (curve_[k].stress_pa < (1.0 - failure_drop_) * top) {
+        fail = at;
+        break;
+      }
+    }
+    const auto& f = curve_[fail];
+    j["strain_at_peak"] = f.axial_strain;
+    j["cracks_at_peak"] = f.tensile_cracks + f.shear_cracks;
     j["diameter_m"] = h0_;
-    j["peak_force_n_per_m"] = pk.force_n_per_m;
-    j["tensile_strength_pa"] = pk.stress_pa;
+    j["peak_force_n_per_m"] = f.force_n_per_m;
+    j["tensile_strength_pa"] = f.stress_pa;
+    j["max_stress_pa"] = pk.stress_pa;
     // Where the bonds broke: the split of a Brazilian disc runs along the loaded diameter.
     std::size_t broken = 0, central = 0;
     for (std::size_t c = 0; c < contacts.size(); ++c) {
@@ -296,7 +318,9 @@ nlohmann::json LabTest::results(const DiskStore& disks, const ContactStore& cont
     j["broken_bonds"] = broken;
     j["central_band_fraction"] = broken ? static_cast<double>(central) / broken : 0.0;
     j["definitions"] = {
-        {"tensile_strength_pa", "2 F_peak/(pi D t), t = 1 m"},
+        {"tensile_strength_pa",
+         "2 F/(pi D t), t = 1 m, F the first maximum of the load followed by a drop of more "
+         "than failure_drop_fraction (the split)"},
         {"central_band_fraction", "share of broken bonds within 0.1 D of the loaded diameter"}};
   }
   return j;

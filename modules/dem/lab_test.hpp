@@ -16,9 +16,11 @@
 //                     point of the rising branch reaching half the peak (linear interpolation);
 //                     tangent values are the least-squares slopes over 10 %..50 % of the peak
 //   UCS               peak axial stress
-//   Brazilian         F = (Fy_top - Fy_bottom)/2, sigma_t = 2 F_peak/(pi D t) (ISRM 1978), D
-//                     the initial platen separation; the platens are seated over the arc
-//                     jaw_arc_deg (10 deg: the contact arc of the ISRM curved jaws at failure)
+//   Brazilian         F = (Fy_top - Fy_bottom)/2, sigma_t = 2 F_f/(pi D t) (ISRM 1978), D the
+//                     initial platen separation, F_f the failure load: the first maximum
+//                     followed by a drop of more than failure_drop_fraction (5 %), i.e. the
+//                     split; the platens are seated over the arc jaw_arc_deg (10 deg: the
+//                     contact arc of the ISRM curved jaws at failure)
 // Curve points are block averages over the steps of a fixed strain increment, which filters
 // the step-to-step ringing of the platen force without a lag in strain.
 #include <cstdint>
@@ -73,7 +75,7 @@ class LabTest {
 
   Kind kind_ = Kind::kUniaxial;
   double strain_rate_ = 0.0, ramp_time_s_ = 0.0, stop_fraction_ = 0.7, record_strain_ = 2e-6;
-  double jaw_arc_deg_ = 10.0;
+  double jaw_arc_deg_ = 10.0, failure_drop_ = 0.05;
   std::size_t min_cracks_ = 20;
   std::size_t bottom_ = 0, top_ = 1;  // wall indices
   double h0_ = 0, w0_ = 0, xc_ = 0, yc_ = 0;
