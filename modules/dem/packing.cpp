@@ -1,6 +1,8 @@
 #include "modules/dem/packing.hpp"
 
 #include <algorithm>
+#include <atomic>
+#include <unistd.h>
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
@@ -405,8 +407,11 @@ bool read_cache(const std::filesystem::path& file, Packing& pk) {
 void write_cache(const std::filesystem::path& file, const Packing& pk) {
   std::error_code ec;
   std::filesystem::create_directories(file.parent_path(), ec);
+  // A name of its own per writer: runs started together (a test suite, a parameter sweep) may
+  // pack the same specimen at once; each writes its own file and the rename is atomic.
+  static std::atomic<unsigned> counter{0};
   auto tmp = file;
-  tmp += ".tmp";
+  tmp += ".tmp." + std::to_string(::getpid()) + "." + std::to_string(counter++);
   hid_t f = H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
   if (f < 0) return;  // an unwritable cache only costs time
   auto write = [&](const char* name, const std::vector<double>& v) {
@@ -422,6 +427,7 @@ void write_cache(const std::filesystem::path& file, const Packing& pk) {
   write("radius_m", pk.r);
   H5Fclose(f);
   std::filesystem::rename(tmp, file, ec);
+  if (ec) std::filesystem::remove(tmp, ec);
 }
 
 }  // namespace
