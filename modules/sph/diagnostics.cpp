@@ -1,0 +1,106 @@
+#include "modules/sph/diagnostics.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+namespace rb::sph::diag {
+
+TubeErrors tube_errors(const GasStore& s, const exact::RiemannSolution& ex, double t, double x0,
+                       double lo, double hi) {
+  TubeErrors e;
+  double vol = 0.0, sr = 0.0, su = 0.0, sp = 0.0, spart = 0.0;
+  e.min_rho = 1e300;
+  e.min_u_internal = 1e300;
+  // Exact post-shock state and wave positions for the overshoot measure (a right-moving shock
+  // when p* > p_R, as for Sod and the strong-shock tube).
+  const double xs = x0 + ex.right_front_speed() * t, xc = x0 + ex.u_star() * t;
+  const exact::Primitive post = ex.sample(0.5 * (ex.u_star() + ex.right_front_speed()));
+  const bool shock = !ex.vacuum_generated() && post.rho > 0.0 &&
+                     post.p > ex.sample(ex.right_front_speed() + 1.0).p * (1.0 + 1e-9);
+  for (std::size_t i = 0; i < s.count; ++i) {
+    e.min_rho = std::min(e.min_rho, s.rho[i]);
+    e.min_u_internal = std::min(e.min_u_internal, s.u[i]);
+    const double x = s.x[i];
+    if (x >= lo && x <= hi) {
+      const exact::Primitive w = ex.sample((x - x0) / t);
+      const double v = s.m[i] / s.rho[i];
+      vol += v;
+      sr += v * std::abs(s.rho[i] - w.rho);
+      su += v * std::abs(s.vx[i] - w.u);
+      sp += v * std::abs(s.p[i] - w.p);
+      spart += std::abs(s.rho[i] - w.rho);
+      ++e.n_window;
+    }
+    if (shock && x > xc + 4.0 * s.h[i] && x < xs + 4.0 * s.h[i]) {
+      e.overshoot_rho = std::max(e.overshoot_rho, (s.rho[i] - post.rho) / post.rho);
+      e.overshoot_u = std::max(e.overshoot_u, (s.vx[i] - post.u) / post.u);
+      e.overshoot_p = std::max(e.overshoot_p, (s.p[i] - post.p) / post.p);
+    }
+  }
+  if (vol > 0.0) {
+    e.l1_rho = sr / vol;
+    e.l1_u = su / vol;
+    e.l1_p = sp / vol;
+  }
+  if (e.n_window) e.l1_rho_particle = spart / static_cast<double>(e.n_window);
+  return e;
+}
+
+SedovErrors sedov_errors(const GasStore& s, const exact::SedovSolution& ex, double t,
+                         double energy, double rho0, double bin) {
+  SedovErrors e;
+  const double R = ex.shock_radius(t, energy, rho0), rw = 1.25 * R;
+  e.r_exact = R;
+  const auto nb = static_cast<std::size_t>(std::ceil(rw / bin));
+  std::vector<double> bsum(nb, 0.0), berr(nb, 0.0);
+  std::vector<int> bcnt(nb, 0);
+  double vol = 0.0, sa = 0.0, sp = 0.0;
+  std::size_t np = 0;
+  for (std::size_t i = 0; i < s.count; ++i) {
+    const double r = std::hypot(s.x[i], s.y[i]);
+    if (r > rw) continue;
+    const double re = ex.state(r, t, energy, rho0).rho;
+    const double d = std::abs(s.rho[i] - re);
+    const double v = s.m[i] / s.rho[i];
+    vol += v;
+    sa += v * d;
+    sp += d;
+    ++np;
+    const auto k = std::min(nb - 1, static_cast<std::size_t>(r / bin));
+    bsum[k] += s.rho[i];
+    ++bcnt[k];
+  }
+  if (vol > 0) e.l1_rho = sa / vol;
+  if (np) e.l1_rho_particle = sp / static_cast<double>(np);
+  // Radial profile: bin means against the exact profile averaged over the bin (midpoint rule on
+  // 16 sub-points); empty bins (the evacuated centre) count with rho_sph = 0.
+  double rad = 0.0;
+  std::vector<double> prof(nb, 0.0);
+  for (std::size_t k = 0; k < nb; ++k) {
+    const double r0 = k * bin, r1 = std::min(rw, (k + 1) * bin);
+    double ex_mean = 0.0;
+    for (int q = 0; q < 16; ++q) ex_mean += ex.state(r0 + (q + 0.5) / 16 * (r1 - r0), t, energy, rho0).rho;
+    ex_mean /= 16;
+    prof[k] = bcnt[k] ? bsum[k] / bcnt[k] : 0.0;
+    rad += std::abs(prof[k] - ex_mean) * (r1 - r0);
+  }
+  e.l1_rho_radial = rad / rw;
+  std::size_t kp = 0;
+  for (std::size_t k = 0; k < nb; ++k)
+    if (prof[k] > prof[kp]) kp = k;
+  e.peak_rho = prof[kp];
+  e.r_peak = (kp + 0.5) * bin;
+  const double half = 0.5 * (e.peak_rho + rho0);
+  e.r_shock = e.r_peak;
+  for (std::size_t k = kp; k + 1 < nb; ++k) {
+    if (prof[k + 1] <= half) {
+      const double ra = (k + 0.5) * bin, rb = (k + 1.5) * bin;
+      e.r_shock = ra + (prof[k] - half) / (prof[k] - prof[k + 1]) * (rb - ra);
+      break;
+    }
+  }
+  return e;
+}
+
+}  // namespace rb::sph::diag

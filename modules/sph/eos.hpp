@@ -1,0 +1,34 @@
+#pragma once
+// Equations of state. A law is a pure function of (rho, u) returning pressure and sound speed;
+// the solver evaluates it once per particle per step (never per pair), dispatching on the
+// particle's material index. Adding a law (e.g. JWL for detonation products, Lee et al. 1968)
+// means adding an alternative to Eos and a case to the reader: the loops do not change.
+#include <cmath>
+#include <variant>
+#include <vector>
+
+namespace rb::sph {
+
+struct EosState {
+  double pressure_pa;
+  double sound_speed_m_per_s;
+};
+
+/// Calorically perfect gas P = (gamma - 1) rho u (Eq. 6 of Lanari & Fakhimi 2015),
+/// adiabatic sound speed c = sqrt(gamma P / rho).
+struct IdealGas {
+  double gamma = 1.4;
+  EosState evaluate(double rho, double u) const {
+    const double p = (gamma - 1.0) * rho * u;
+    const double c = std::sqrt(gamma * (gamma - 1.0) * (u > 0.0 ? u : 0.0));
+    return {p, c};
+  }
+};
+
+using Eos = std::variant<IdealGas>;
+
+inline EosState evaluate(const Eos& eos, double rho, double u) {
+  return std::visit([&](const auto& law) { return law.evaluate(rho, u); }, eos);
+}
+
+}  // namespace rb::sph

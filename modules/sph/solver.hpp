@@ -1,0 +1,181 @@
+#pragma once
+// Compressible SPH for a 2D ideal (or any EOS) gas, after Price 2012 (JCP 231:759, "P12") and
+// Price et al. 2018 (PASA 35:e031, "Phantom"):
+//  - density by summation with h = eta (m/rho)^(1/2), solved per particle by Newton-Raphson,
+//    grad-h factor Omega (P12 Eqs. 27-33; Springel & Hernquist 2002 MNRAS 333:649);
+//  - momentum and energy equations from the variational principle (P12 Eqs. 35, 37), written per
+//    pair so that the force on b is exactly minus the force on a and the pair's work on the
+//    kinetic energy is exactly minus its heating;
+//  - artificial viscosity with signal velocity v_sig = alpha c + beta |v_ab.r_ab| (Monaghan 1997
+//    JCP 136:298; Phantom Eqs. 39-41), alpha from the Cullen & Dehnen 2010 (MNRAS 408:669) switch
+//    in Phantom's form (Eqs. 46-48) with a Balsara (1995) limiter, gradients from the exactly
+//    linear estimator (CD10 Eqs. 16-17);
+//  - artificial conductivity on u with v_sig^u = sqrt(|P_a - P_b| / rho_ab) (Price 2008 JCP
+//    227:10040; Phantom Eq. 43);
+//  - kick-drift-kick leapfrog with predicted v, u for the velocity-dependent terms (Phantom
+//    Sec. 2.3.1), one global step chosen every step from a Courant, a force and an energy
+//    criterion (Phantom Eqs. 72-74; the energy criterion keeps u > 0 in rarefactions).
+// Boundaries: reflecting walls by mirror images, periodic axes by periodic images.
+#include <cstddef>
+#include <cstdint>
+#include <limits>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "modules/sph/engine_shim.hpp"
+#include "modules/sph/eos.hpp"
+#include "modules/sph/gas_store.hpp"
+#include "modules/sph/kernel.hpp"
+
+namespace rb::sph {
+
+enum class BoundaryKind { open, periodic, walls };
+
+struct AxisBoundary {
+  BoundaryKind kind = BoundaryKind::open;
+  double lo_m = 0.0;
+  double hi_m = 0.0;
+};
+
+struct Boundaries {
+  AxisBoundary x, y;
+};
+
+struct SchemeParams {
+  KernelKind kernel = KernelKind::cubic_spline;
+  double eta = 1.2;                  ///< h = eta (m / rho)^(1/2)
+  double h_tolerance = 1.0e-4;       ///< relative Newton tolerance on h
+  int h_max_iterations = 40;
+  double h_max_m = std::numeric_limits<double>::infinity();  ///< cap (vacuum); inf = 20 h0 max
+  double courant = 0.3;              ///< C in dt = C h / v_sig
+  double force_factor = 0.25;        ///< C_f in dt = C_f sqrt(h / |a|)
+  double energy_factor = 0.3;        ///< C_u in dt = C_u u / |du/dt| where du/dt < 0
+  bool viscosity_switch = true;      ///< false: alpha = alpha_max everywhere
+  double alpha_max = 1.0;
+  double alpha_min = 0.0;
+  double alpha_initial = 0.0;
+  double beta = 2.0;
+  double alpha_decay = 0.1;          ///< sigma in tau = h / (sigma c)
+  double alpha_u = 1.0;              ///< conductivity coefficient (0 switches it off)
+  double reach_margin = 0.1;         ///< neighbour reach = 2 h (1 + margin)
+  double skin = 0.3;                 ///< Verlet skin as a fraction of the mean 2h
+};
+
+struct Totals {
+  double mass_kg = 0.0;
+  double momentum_x = 0.0, momentum_y = 0.0;  ///< kg m/s
+  double kinetic_j = 0.0, internal_j = 0.0;
+  double energy_j() const { return kinetic_j + internal_j; }
+};
+
+struct SolverStats {
+  std::int64_t steps = 0;
+  std::int64_t rebuilds = 0;
+  std::int64_t density_passes = 0;   ///< neighbour sweeps in the h solve, summed over steps
+  std::int64_t h_not_converged = 0;  ///< particles whose Newton iteration hit the limit
+  std::int64_t h_capped = 0;         ///< particle-steps with h at h_max
+  std::int64_t omega_floored = 0;    ///< particle-steps with Omega < 0.2 (floored)
+  std::int64_t wall_reflections = 0; ///< particles that crossed a wall and were reflected
+  double mean_neighbours = 0.0;      ///< mean count within 2 h_i at the last step
+  // Wall time per phase, s (steady clock), for the benchmarks' breakdown.
+  double time_rebuild_s = 0.0, time_density_s = 0.0, time_force_s = 0.0, time_other_s = 0.0;
+};
+
+class GasDynamics {
+ public:
+  GasDynamics(GasStore& store, std::vector<Eos> eos, SchemeParams params, Boundaries bounds);
+
+  /// Neighbours, densities, pressures and forces at the initial state.
+  void initialise();
+
+  // The stages of one step (the module attaches them to the engine's stages).
+  void predict(double dt_s);   ///< half kick, drift, predicted v*, u*; zeroes fx_ext/fy_ext
+  void update_neighbours();    ///< rebuilds lists when the skin is used up; refreshes images
+  void compute_forces();       ///< h, density, switch, EOS, pair forces, gather (hydro part)
+  void integrate();            ///< second half kick with a + f_ext/m; next critical step
+
+  void step(double dt_s) {
+    predict(dt_s);
+    update_neighbours();
+    compute_forces();
+    integrate();
+  }
+
+  /// Largest stable step for the current state (already includes the Courant factors).
+  double critical_dt_s() const { return critical_dt_; }
+  double time_s() const { return time_; }
+
+  Totals totals() const;
+  /// Empty if healthy, else a message naming the first bad particle.
+  std::optional<std::string> check_health() const;
+
+  const SolverStats& stats() const { return stats_; }
+  const SchemeParams& params() const { return params_; }
+  const Boundaries& boundaries() const { return bounds_; }
+  GasStore& store() { return s_; }
+  const GasStore& store() const { return s_; }
+  double h_max_m() const { return h_max_; }
+
+ private:
+  template <class K> void density_pass(bool& need_rebuild);
+  template <class K> void force_pass();
+  void gather_forces();
+  void eos_pass();
+  void rebuild();
+  void make_images();
+  void refresh_image_kinematics();
+  void refresh_image_scalars();
+  void refresh_image_accelerations();
+  void compute_critical_dt();
+
+  GasStore& s_;
+  std::vector<Eos> eos_;
+  SchemeParams params_;
+  Boundaries bounds_;
+  double h_max_ = 0.0;
+  double time_ = 0.0;
+  double dt_ = 0.0;            ///< step in progress (0 before the first)
+  double critical_dt_ = 0.0;
+
+  // Images: image k (index count + k) is T(source[k]) with x -> sx x + ox, y -> sy y + oy.
+  struct Image {
+    std::uint32_t source;
+    double sx, ox, sy, oy;
+  };
+  std::vector<Image> images_;
+
+  // Neighbour lists: pairs (a < b, a real), and for each real particle the pairs it is in.
+  std::vector<std::uint32_t> pa_, pb_;
+  std::vector<std::uint32_t> inc_offset_, inc_pair_;  ///< CSR over real particles
+  std::vector<double> x_build_, y_build_, reach_build_;
+  double pad_ = 0.0;
+  bool lists_valid_ = false;
+
+  std::vector<std::uint32_t> inc_other_;  ///< the other particle of inc_pair_[k]
+
+  // Packed copies of the fields each neighbour loop reads (one or two cache lines per
+  // neighbour instead of one per field), refreshed before the loop.
+  struct alignas(64) DensityPack {
+    double x, y, vx, vy, ax, ay, m, pad;
+  };
+  struct alignas(32) ForcePack {
+    double x, y, vx, vy, h, m, rho_omega, p_term, cs, alpha, u, p, rho;
+  };
+  struct PairOut {
+    double fx, fy, dua, dub, vsig;
+  };
+  std::vector<DensityPack> dpack_;
+  std::vector<ForcePack> fpack_;
+  std::vector<PairOut> pair_out_;
+  // Per-particle integrator and gather state.
+  std::vector<double> vx_half_, vy_half_, u_half_, vsig_;
+  std::vector<std::uint32_t> nnb_;
+  std::vector<std::uint32_t> scratch_passes_;
+  std::vector<std::uint8_t> scratch_state_;
+  std::vector<double> scratch_reach_, scratch_query_;
+
+  SolverStats stats_;
+};
+
+}  // namespace rb::sph
