@@ -1,5 +1,6 @@
 #include "modules/sph/cases.hpp"
 
+#include <chrono>
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
@@ -8,51 +9,83 @@
 
 namespace rb::sph::cases {
 
+std::unique_ptr<GasDynamics> make_solver(Problem& pb) {
+  auto g = std::make_unique<GasDynamics>(pb.store, pb.eos, pb.params, pb.bounds);
+  g->initialise();
+  if (pb.initial_pressure) {
+    GasStore& s = pb.store;
+    for (std::size_t i = 0; i < s.count; ++i)
+      s.u[i] = internal_energy(pb.eos[s.material[i]], s.rho[i], pb.initial_pressure(s.x[i], s.y[i]));
+    g->initialise();
+  }
+  return g;
+}
+
+RunResult run_to(GasDynamics& g, double t_end, std::int64_t max_steps) {
+  RunResult r;
+  const auto t0 = std::chrono::steady_clock::now();
+  while (g.time_s() < t_end && r.steps < max_steps) {
+    const double left = t_end - g.time_s();
+    double dt = g.critical_dt_s();
+    // Land on t_end without a sliver of a last step.
+    if (dt >= left) dt = left;
+    else if (dt > 0.5 * left) dt = 0.5 * left;
+    g.step(dt);
+    ++r.steps;
+    if (auto e = g.check_health()) {
+      r.error = *e;
+      break;
+    }
+  }
+  r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return r;
+}
+
 Problem shock_tube(const TubeSpec& t, const SchemeParams& params) {
   Problem pb;
   pb.params = params;
   pb.eos = {IdealGas{t.gamma}};
   const bool vacuum = t.right.rho == 0.0;
   if (!(t.left.rho > 0.0)) throw std::invalid_argument("shock_tube: left state must not be vacuum");
+  if (t.rows_low < 2 || t.rows_low % 2) throw std::invalid_argument("shock_tube: rows_low must be even");
   const double sl = std::sqrt(t.left.rho), sr = vacuum ? 0.0 : std::sqrt(t.right.rho);
-  int nl, nr;
-  if (vacuum) {
-    nl = t.n_along;
-    nr = 0;
-  } else {
-    nl = static_cast<int>(std::lround(t.n_along * sl / (sl + sr)));
-    nr = t.n_along - nl;
-  }
-  const double dxl = (t.x0 - t.x_lo) / nl;
-  const double dxr = vacuum ? 0.0 : (t.x_hi - t.x0) / nr;
-  // Strip width: rows_low rows on the lower-density side.
+  // Spacings along x from the count in the unit tube.
+  const int nl_unit = vacuum ? t.n_along / 2
+                             : static_cast<int>(std::lround(t.n_along * sl / (sl + sr)));
+  const int nr_unit = vacuum ? 0 : t.n_along - nl_unit;
+  const double dxl = 0.5 / nl_unit, dxr = vacuum ? 0.0 : 0.5 / nr_unit;
+  const int nl = static_cast<int>(std::lround((t.x0 - t.x_lo) / dxl));
+  const int nr = vacuum ? 0 : static_cast<int>(std::lround((t.x_hi - t.x0) / dxr));
+  const double hex = std::sqrt(3.0) / 2.0;
   const bool left_low = !vacuum && t.left.rho < t.right.rho;
-  const double width = t.rows_low * (vacuum ? dxl : (left_low ? dxl : dxr));
-  const int rows_l = vacuum || left_low ? t.rows_low : static_cast<int>(std::lround(width / dxl));
-  const int rows_r = vacuum ? 0 : (left_low ? static_cast<int>(std::lround(width / dxr)) : t.rows_low);
+  const double width = t.rows_low * hex * (vacuum || left_low ? dxl : dxr);
+  auto even_rows = [&](double dx) {
+    const int r = static_cast<int>(std::lround(width / (hex * dx)));
+    return std::max(2, r + (r % 2));
+  };
+  const int rows_l = vacuum || left_low ? t.rows_low : even_rows(dxl);
+  const int rows_r = vacuum ? 0 : (left_low ? even_rows(dxr) : t.rows_low);
   const double y0 = -0.5 * width, y1 = 0.5 * width;
   const double g1 = t.gamma - 1.0;
-  {
-    const ic::Points pts = ic::square_lattice(t.x_lo, t.x0, y0, y1, nl, rows_l);
+  auto fill = [&](double xa, double xb, int nx, int ny, const exact::Primitive& st) {
+    const ic::Points pts = ic::hex_lattice(xa, xb, y0, y1, nx, ny);
     double m, h;
-    ic::lattice_consistent_mass(params.kernel, dxl, width / rows_l, false, t.left.rho, params.eta,
-                                m, h);
-    const double u = t.left.p / (g1 * t.left.rho);
-    const std::size_t first = pb.store.count;
-    ic::add_particles(pb.store, pts, m, h, [u](double, double) { return u; });
-    for (std::size_t i = first; i < pb.store.count; ++i) pb.store.vx[i] = t.left.u;
-  }
-  if (!vacuum) {
-    const ic::Points pts = ic::square_lattice(t.x0, t.x_hi, y0, y1, nr, rows_r);
-    double m, h;
-    ic::lattice_consistent_mass(params.kernel, dxr, width / rows_r, false, t.right.rho,
+    ic::lattice_consistent_mass(params.kernel, (xb - xa) / nx, width / ny, true, st.rho,
                                 params.eta, m, h);
-    const double u = t.right.p / (g1 * t.right.rho);
+    const double u = st.p / (g1 * st.rho);
     const std::size_t first = pb.store.count;
     ic::add_particles(pb.store, pts, m, h, [u](double, double) { return u; });
-    for (std::size_t i = first; i < pb.store.count; ++i) pb.store.vx[i] = t.right.u;
+    for (std::size_t i = first; i < pb.store.count; ++i) pb.store.vx[i] = st.u;
+  };
+  fill(t.x0 - nl * dxl, t.x0, nl, rows_l, t.left);
+  if (!vacuum) fill(t.x0, t.x0 + nr * dxr, nr, rows_r, t.right);
+  pb.bounds.x = {BoundaryKind::walls, t.x0 - nl * dxl, vacuum ? t.x_hi_vacuum : t.x0 + nr * dxr};
+  if (t.pressure_step_spacings > 0.0 && !vacuum) {
+    const double w = t.pressure_step_spacings * dxl, pl = t.left.p, pr = t.right.p, x0 = t.x0;
+    pb.initial_pressure = [=](double x, double) {
+      return pr + (pl - pr) / (1.0 + std::exp((x - x0) / w));
+    };
   }
-  pb.bounds.x = {BoundaryKind::walls, t.x_lo, vacuum ? t.x_hi_vacuum : t.x_hi};
   pb.bounds.y = {BoundaryKind::periodic, y0, y1};
   return pb;
 }

@@ -2,6 +2,8 @@
 // Set-ups of the verification problems, shared by the tests, the benchmarks and the module's
 // case reader: shock tubes in a periodic 2D strip between reflecting end walls, the cylindrical
 // Sedov-Taylor blast, and the paper's PETN charge expanding into vacuum.
+#include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -16,22 +18,46 @@ struct Problem {
   std::vector<Eos> eos;
   SchemeParams params;
   Boundaries bounds;
+  /// If set, the initial pressure field: after the first density pass u_i is reset so that
+  /// P(rho_i, u_i) = initial_pressure(x_i, y_i) with the SPH density rho_i.
+  std::function<double(double, double)> initial_pressure;
 };
 
-/// Riemann problem along x in [x_lo, x_hi], diaphragm at x0, y periodic. Equal-mass particles
-/// on square lattices: spacings scale as rho^(-1/2) so the side with the lower density has
-/// `rows_low` rows across the strip. n_along counts the particles in one row across the whole
-/// tube (as for a 1D tube with the same particle masses, e.g. 720 = 532 + 188 for Sod).
+/// Solver for the problem, initialised (densities, forces, first critical step).
+std::unique_ptr<GasDynamics> make_solver(Problem& pb);
+
+struct RunResult {
+  std::int64_t steps = 0;
+  double wall_s = 0.0;  ///< steady clock, stepping only
+  std::string error;    ///< health failure message, empty if the run completed
+};
+/// Steps to t_end with the solver's own critical step (the last step shortened to land on
+/// t_end), checking health every step.
+RunResult run_to(GasDynamics& g, double t_end_s, std::int64_t max_steps = 10000000);
+
+/// Riemann problem along x, diaphragm at x0, y periodic, reflecting walls at x_lo, x_hi.
+/// Equal-mass particles on hexagonal lattices (rows along x; a hex lattice stretched or
+/// squeezed along x keeps its summation density within 0.1 % of the true one for the cubic
+/// spline at eta = 1.2, a square lattice does not): spacings scale as rho^(-1/2) and the side
+/// with the lower density has `rows_low` rows across the strip. The resolution is n_along, the
+/// number of particles in one row across the unit tube [x0 - 1/2, x0 + 1/2] (as for a 1D tube
+/// with the same particle masses: 720 = 532 + 188 for Sod); the lattice continues at the same
+/// spacings to the walls, which sit far enough out that no wave from them reaches the
+/// measurement window.
 struct TubeSpec {
   exact::Primitive left{1.0, 0.0, 1.0};
   exact::Primitive right{0.125, 0.0, 0.1};
   double gamma = 1.4;
   int n_along = 720;
-  int rows_low = 6;
-  double x_lo = -0.5, x_hi = 0.5, x0 = 0.0;
-  /// If right.rho == 0 (vacuum), the right wall sits at x_hi_vacuum (far away) and particles
-  /// only fill [x_lo, x0].
-  double x_hi_vacuum = 2.0;
+  int rows_low = 6;  ///< even
+  double x_lo = -0.75, x_hi = 0.75, x0 = 0.0;
+  /// If right.rho == 0 (vacuum), particles only fill [x_lo, x0] and the right wall is at
+  /// x_hi_vacuum, beyond the reach of the expanding gas.
+  double x_hi_vacuum = 3.0;
+  /// Width of the initial pressure step in left particle spacings: P(x) = P_R + (P_L - P_R) /
+  /// (1 + exp((x - x0) / w)). A step sharper than the kernel launches a start-up oscillation
+  /// at the rarefaction head that nothing damps in an expansion. 0 = sharp.
+  double pressure_step_spacings = 1.0;
 };
 Problem shock_tube(const TubeSpec& spec, const SchemeParams& params);
 

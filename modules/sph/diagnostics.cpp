@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <vector>
 
 namespace rb::sph::diag {
@@ -101,6 +102,22 @@ SedovErrors sedov_errors(const GasStore& s, const exact::SedovSolution& ex, doub
     }
   }
   return e;
+}
+
+std::uint64_t state_hash(const GasStore& s) {
+  std::uint64_t hsh = 1469598103934665603ull;
+  auto add = [&](const std::vector<double>& f) {
+    for (std::size_t i = 0; i < s.count; ++i) {
+      unsigned char b[sizeof(double)];
+      std::memcpy(b, &f[i], sizeof(double));
+      for (unsigned char c : b) {
+        hsh ^= c;
+        hsh *= 1099511628211ull;
+      }
+    }
+  };
+  for (const auto* f : {&s.x, &s.y, &s.vx, &s.vy, &s.m, &s.h, &s.rho, &s.u, &s.alpha}) add(*f);
+  return hsh;
 }
 
 }  // namespace rb::sph::diag

@@ -4,6 +4,7 @@
 // V_i = m_i / rho_i (the discrete form of (1/|W|) int_W |rho - rho_e| dA); the plain mean over
 // particles is reported alongside.
 #include <cstddef>
+#include <cstdint>
 
 #include "modules/sph/exact/riemann.hpp"
 #include "modules/sph/exact/sedov.hpp"
@@ -36,5 +37,9 @@ struct SedovErrors {
 };
 SedovErrors sedov_errors(const GasStore& s, const exact::SedovSolution& ex, double t,
                          double energy, double rho0, double bin_m);
+
+/// FNV-1a (64 bit) over the bytes of the state fields of the gas particles [0, count): equal
+/// hashes mean bit-identical states.
+std::uint64_t state_hash(const GasStore& s);
 
 }  // namespace rb::sph::diag

@@ -23,12 +23,18 @@ struct IdealGas {
     const double c = std::sqrt(gamma * (gamma - 1.0) * (u > 0.0 ? u : 0.0));
     return {p, c};
   }
+  /// Inverse in u: the internal energy giving pressure p at density rho.
+  double internal_energy(double rho, double p) const { return p / ((gamma - 1.0) * rho); }
 };
 
 using Eos = std::variant<IdealGas>;
 
 inline EosState evaluate(const Eos& eos, double rho, double u) {
   return std::visit([&](const auto& law) { return law.evaluate(rho, u); }, eos);
+}
+
+inline double internal_energy(const Eos& eos, double rho, double p) {
+  return std::visit([&](const auto& law) { return law.internal_energy(rho, p); }, eos);
 }
 
 }  // namespace rb::sph

@@ -215,6 +215,12 @@ void GasDynamics::refresh_image_scalars() {
       s_.cs[g] = s_.cs[i];
       s_.omega[g] = s_.omega[i];
       s_.alpha[g] = s_.alpha[i];
+      if (c00_.size() == s_.total()) {
+        // C transforms as S C S with S = diag(sx, sy) under a mirror.
+        c00_[g] = c00_[i];
+        c11_[g] = c11_[i];
+        c01_[g] = images_[k].sx * images_[k].sy * c01_[i];
+      }
     }
   });
 }
@@ -333,6 +339,9 @@ void GasDynamics::density_pass(bool& need_rebuild) {
   passes.assign(n, 0);
   state.assign(n, 0);
   const std::size_t nt = s_.total();
+  c00_.resize(nt);
+  c01_.resize(nt);
+  c11_.resize(nt);
   dpack_.resize(nt);
   shim::parallel_for(nt, [&](std::size_t b, std::size_t e) {
     for (std::size_t j = b; j < e; ++j)
@@ -348,9 +357,10 @@ void GasDynamics::density_pass(bool& need_rebuild) {
       const std::uint32_t k0 = inc_offset_[i], k1 = inc_offset_[i + 1];
       double h = s_.h[i];
       double rho = 0.0, drho_dh = 0.0;
-      double t00 = 0, t01 = 0, t11 = 0;                  // T = -sum m F/r d d^T (symmetric)
-      double v00 = 0, v01 = 0, v10 = 0, v11 = 0;         // Dv = -sum m F/r v_ij d^T
+      double t00 = 0, t01 = 0, t11 = 0;           // T = sum (-m F / r) d d^T, d = x_i - x_j
+      double v00 = 0, v01 = 0, v10 = 0, v11 = 0;  // Dv = sum (-m F / r) v_ij d^T
       double a00 = 0, a11 = 0, a01 = 0, a10 = 0;         // Da (only its trace-relevant parts)
+      double w00 = 0, w01 = 0, w11 = 0;                  // sum m W d d^T (IAD)
       std::uint32_t nb = 0;
       bool capped = false, converged = false;
       int it = 0;
@@ -358,6 +368,7 @@ void GasDynamics::density_pass(bool& need_rebuild) {
         rho = mi * kernel_w<K>(0.0, h);
         drho_dh = mi * kernel_dwdh<K>(0.0, h);
         t00 = t01 = t11 = v00 = v01 = v10 = v11 = a00 = a01 = a10 = a11 = 0.0;
+        w00 = w01 = w11 = 0.0;
         nb = 0;
         const double inv_h = 1.0 / h, support2 = kSupport * kSupport * h * h;
         const double cw = K::kSigma * inv_h * inv_h, cf = cw * inv_h;
@@ -371,6 +382,12 @@ void GasDynamics::density_pass(bool& need_rebuild) {
           const double w = K::w(q), dw = K::dw(q), mj = o.m;
           rho += mj * cw * w;
           drho_dh -= mj * cf * (2.0 * w + q * dw);
+          {
+            const double mw = mj * cw * w;
+            w00 += mw * dx * dx;
+            w01 += mw * dx * dy;
+            w11 += mw * dy * dy;
+          }
           {
             const double g = -mj * cf * dw / (r > 0.0 ? r : 1.0);  // -m F / r  (>= 0)
             t00 += g * dx * dx;
@@ -439,14 +456,27 @@ void GasDynamics::density_pass(bool& need_rebuild) {
         i00 = i11 = s;
         i01 = 0.0;
       }
-      // T carries the sign convention sum m (x_j - x_i) (x) grad W = -T; with v_ij = v_i - v_j
-      // both minus signs cancel: grad v = Dv T^-1.
+      // T = sum m (x_j - x_i) (x) grad_i W ~ rho I and Dv = sum m (v_j - v_i) (x) grad_i W, so
+      // that grad v = Dv T^-1 exactly for a linear velocity field.
       const double g00 = v00 * i00 + v01 * i01, g01 = v00 * i01 + v01 * i11;
       const double g10 = v10 * i00 + v11 * i01, g11 = v10 * i01 + v11 * i11;
       const double div = g00 + g11, curl = g10 - g01;
       const double diva = (a00 * i00 + a01 * i01) + (a10 * i01 + a11 * i11);
       s_.div_v[i] = div;
       s_.curl_v[i] = curl;
+      {
+        // IAD matrix with V_b ~ m_b / rho_a: C = rho_a [sum m W d d^T]^-1; isotropic fallback
+        // (the kernel's second moment) where the neighbourhood is degenerate.
+        const double dw = w00 * w11 - w01 * w01, tr = w00 + w11;
+        if (dw > 1e-6 * tr * tr && dw > 0.0) {
+          c00_[i] = rho * w11 / dw;
+          c11_[i] = rho * w00 / dw;
+          c01_[i] = -rho * w01 / dw;
+        } else {
+          c00_[i] = c11_[i] = tr > 0.0 ? 2.0 * rho / tr : 0.0;
+          c01_[i] = 0.0;
+        }
+      }
       // Cullen & Dehnen 2010 switch (Phantom Eqs. 46-48) with the sound speed of the new state:
       // d(div v)/dt = div a - tr(grad v . grad v) (CD10 Eq. 9), a from the previous force pass.
       const double ddiv_dt = diva - (g00 * g00 + 2.0 * g01 * g10 + g11 * g11);
@@ -484,7 +514,7 @@ void GasDynamics::density_pass(bool& need_rebuild) {
 // Pair forces (P12 Eqs. 35, 37 with grad-h; AV and conductivity as in Phantom Eqs. 39-43).
 // The force is stored once per pair and applied with opposite signs; the pair's heating of a
 // and b is split so that m_a du_a + m_b du_b = -v_ab . F_ab exactly in exact arithmetic.
-template <class K>
+template <class K, bool kIad>
 void GasDynamics::force_pass() {
   const std::size_t np = pa_.size(), nt = s_.total();
   const double beta = params_.beta, alpha_u = params_.alpha_u;
@@ -492,9 +522,12 @@ void GasDynamics::force_pass() {
   shim::parallel_for(nt, [&](std::size_t b, std::size_t e) {
     for (std::size_t j = b; j < e; ++j) {
       const double ro = s_.omega[j] * s_.rho[j];
+      const double c00 = kIad ? c00_[j] : 0.0, c01 = kIad ? c01_[j] : 0.0;
+      const double c11 = kIad ? c11_[j] : 0.0;
       fpack_[j] = {s_.x[j],  s_.y[j],     s_.vx[j],     s_.vy[j], s_.h[j],
                    s_.m[j],  ro,          1.0 / (ro * s_.rho[j]),   s_.cs[j],
-                   s_.alpha[j], s_.u[j],  s_.p[j],      s_.rho[j]};
+                   s_.alpha[j], s_.u[j],  s_.p[j],      s_.rho[j],
+                   s_.p[j] / (s_.rho[j] * s_.rho[j]), c00, c01, c11};
     }
   });
   const ForcePack* fp = fpack_.data();
@@ -516,16 +549,36 @@ void GasDynamics::force_pass() {
       const double qa = -0.5 * A.rho * (A.alpha * A.cs - beta * wn) * wn;
       const double qb = -0.5 * B.rho * (B.alpha * B.cs - beta * wn) * wn;
       const double vsig = active * ((A.cs > B.cs ? A.cs : B.cs) - beta * wn);
-      const double ta = (A.p + qa) * A.p_term, tb = (B.p + qb) * B.p_term;
-      const double fmag = -A.m * B.m * (ta * fa + tb * fb);
-      double dua = ta * B.m * w * fa, dub = tb * A.m * w * fb;
+      double fx, fy, dua, dub;
+      if constexpr (kIad) {
+        // Pressure with the IAD gradient A_a = C_a (x_b - x_a) W_ab(h_a) (pointing to b, as
+        // grad_a W_ab does), viscosity with the kernel gradient.
+        const double wa = kernel_w<K>(r, A.h), wb = kernel_w<K>(r, B.h);
+        const double ax_ = -(A.c00 * dx + A.c01 * dy) * wa, ay_ = -(A.c01 * dx + A.c11 * dy) * wa;
+        const double bx_ = -(B.c00 * dx + B.c01 * dy) * wb, by_ = -(B.c01 * dx + B.c11 * dy) * wb;
+        const double vxab = A.vx - B.vx, vyab = A.vy - B.vy;
+        const double mm = A.m * B.m;
+        const double va = qa * A.p_term, vb = qb * B.p_term;
+        const double fvis = -mm * (va * fa + vb * fb);
+        fx = -mm * (A.p_rho2 * ax_ + B.p_rho2 * bx_) + fvis * ex;
+        fy = -mm * (A.p_rho2 * ay_ + B.p_rho2 * by_) + fvis * ey;
+        dua = A.p_rho2 * B.m * (vxab * ax_ + vyab * ay_) + va * B.m * w * fa;
+        dub = B.p_rho2 * A.m * (vxab * bx_ + vyab * by_) + vb * A.m * w * fb;
+      } else {
+        const double ta = (A.p + qa) * A.p_term, tb = (B.p + qb) * B.p_term;
+        const double fmag = -A.m * B.m * (ta * fa + tb * fb);
+        fx = fmag * ex;
+        fy = fmag * ey;
+        dua = ta * B.m * w * fa;
+        dub = tb * A.m * w * fb;
+      }
       if (alpha_u > 0.0) {
         const double vu = std::sqrt(std::abs(A.p - B.p) / (0.5 * (A.rho + B.rho)));
         const double k = alpha_u * vu * (A.u - B.u) * 0.5 * (fa / A.rho_omega + fb / B.rho_omega);
         dua += B.m * k;
         dub -= A.m * k;
       }
-      out[p] = {fmag * ex, fmag * ey, dua, dub, vsig};
+      out[p] = {fx, fy, dua, dub, vsig};
     }
   }, 512);
 }
@@ -557,7 +610,7 @@ void GasDynamics::gather_forces() {
   }, 256);
 }
 
-void GasDynamics::compute_forces() {
+void GasDynamics::compute_density() {
   for (int attempt = 0;; ++attempt) {
     bool need_rebuild = false;
     const double t0 = now_s();
@@ -569,8 +622,16 @@ void GasDynamics::compute_forces() {
     rebuild();
   }
   refresh_image_scalars();
+}
+
+void GasDynamics::compute_hydro_forces() {
   const double t1 = now_s();
-  for_kernel(params_.kernel, [&](auto k) { force_pass<decltype(k)>(); });
+  for_kernel(params_.kernel, [&](auto k) {
+    if (params_.gradient == GradientKind::iad)
+      force_pass<decltype(k), true>();
+    else
+      force_pass<decltype(k), false>();
+  });
   gather_forces();
   stats_.time_force_s += now_s() - t1;
   refresh_image_accelerations();

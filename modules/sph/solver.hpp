@@ -42,8 +42,23 @@ struct Boundaries {
   AxisBoundary x, y;
 };
 
+/// Pressure-gradient discretisation.
+enum class GradientKind {
+  /// grad_a W_ab with grad-h factors Omega: the variational scheme of Springel & Hernquist 2002
+  /// and Price 2012 (Eqs. 35, 37).
+  kernel,
+  /// Integral-approach derivative (IAD0; Garcia-Senz, Cabezon & Escartin 2012, A&A 538:A9;
+  /// Rosswog 2015, MNRAS 448:3628, Eqs. 8-12): grad_a W_ab -> C_a (x_b - x_a) W_ab(h_a) with
+  /// C_a = [sum_b V_b (x_b - x_a)(x) (x_b - x_a) W_ab(h_a)]^-1, exact for linear fields on any
+  /// particle arrangement (no lattice-dependent E0 error in the pressure force) and still
+  /// antisymmetric per pair, so momentum and energy stay conserved. Viscosity and conductivity
+  /// keep the kernel-gradient form.
+  iad,
+};
+
 struct SchemeParams {
   KernelKind kernel = KernelKind::cubic_spline;
+  GradientKind gradient = GradientKind::iad;
   double eta = 1.2;                  ///< h = eta (m / rho)^(1/2)
   double h_tolerance = 1.0e-4;       ///< relative Newton tolerance on h
   int h_max_iterations = 40;
@@ -53,11 +68,12 @@ struct SchemeParams {
   double energy_factor = 0.3;        ///< C_u in dt = C_u u / |du/dt| where du/dt < 0
   bool viscosity_switch = true;      ///< false: alpha = alpha_max everywhere
   double alpha_max = 1.0;
-  double alpha_min = 0.0;
+  double alpha_min = 0.1;            ///< floor: damps lattice noise left behind shocks
   double alpha_initial = 0.0;
   double beta = 2.0;
-  double alpha_decay = 0.1;          ///< sigma in tau = h / (sigma c)
-  double alpha_u = 1.0;              ///< conductivity coefficient (0 switches it off)
+  double alpha_decay = 0.05;         ///< sigma in tau = 2h / (sigma c); CD10 use 0.1, we decay
+                                     ///< twice as slowly (less noise behind shocks)
+  double alpha_u = 0.3;              ///< conductivity coefficient (0 switches it off)
   double reach_margin = 0.1;         ///< neighbour reach = 2 h (1 + margin)
   double skin = 0.3;                 ///< Verlet skin as a fraction of the mean 2h
 };
@@ -92,7 +108,12 @@ class GasDynamics {
   // The stages of one step (the module attaches them to the engine's stages).
   void predict(double dt_s);   ///< half kick, drift, predicted v*, u*; zeroes fx_ext/fy_ext
   void update_neighbours();    ///< rebuilds lists when the skin is used up; refreshes images
-  void compute_forces();       ///< h, density, switch, EOS, pair forces, gather (hydro part)
+  void compute_forces() {      ///< h, density, switch, EOS, pair forces, gather (hydro part)
+    compute_density();
+    compute_hydro_forces();
+  }
+  void compute_density();      ///< h solve, density, Omega, gradients, switch, EOS, images
+  void compute_hydro_forces(); ///< pair forces and their ordered gather
   void integrate();            ///< second half kick with a + f_ext/m; next critical step
 
   void step(double dt_s) {
@@ -119,7 +140,7 @@ class GasDynamics {
 
  private:
   template <class K> void density_pass(bool& need_rebuild);
-  template <class K> void force_pass();
+  template <class K, bool kIad> void force_pass();
   void gather_forces();
   void eos_pass();
   void rebuild();
@@ -160,7 +181,7 @@ class GasDynamics {
     double x, y, vx, vy, ax, ay, m, pad;
   };
   struct alignas(32) ForcePack {
-    double x, y, vx, vy, h, m, rho_omega, p_term, cs, alpha, u, p, rho;
+    double x, y, vx, vy, h, m, rho_omega, p_term, cs, alpha, u, p, rho, p_rho2, c00, c01, c11;
   };
   struct PairOut {
     double fx, fy, dua, dub, vsig;
@@ -174,6 +195,7 @@ class GasDynamics {
   std::vector<std::uint32_t> scratch_passes_;
   std::vector<std::uint8_t> scratch_state_;
   std::vector<double> scratch_reach_, scratch_query_;
+  std::vector<double> c00_, c01_, c11_;  ///< IAD matrices C (symmetric), real and images
 
   SolverStats stats_;
 };

@@ -1,0 +1,176 @@
+// Pairwise conservation of the discrete equations: with viscosity, conductivity and grad-h
+// terms on, total momentum and total energy have zero time derivative up to round-off for any
+// particle configuration (Price 2012 Sec. 2.6 for the inviscid part; the viscous and conductive
+// terms are antisymmetric per pair by construction).
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "modules/sph/eos.hpp"
+#include "modules/sph/initial_conditions.hpp"
+#include "modules/sph/solver.hpp"
+
+namespace rb::sph {
+namespace {
+
+GasStore random_cloud(int n, std::uint64_t seed) {
+  GasStore s;
+  std::uint64_t st = seed;
+  for (int k = 0; k < n; ++k) {
+    const double x = ic::uniform01(st), y = ic::uniform01(st);
+    const double vx = ic::uniform01(st) - 0.5, vy = ic::uniform01(st) - 0.5;
+    const double m = (0.5 + ic::uniform01(st)) / n;  // masses differ by up to 3x
+    const double u = 0.5 + 2.0 * ic::uniform01(st);
+    s.add(x, y, vx, vy, m, 1.2 / std::sqrt(static_cast<double>(n)), u, k % 2);
+  }
+  return s;
+}
+
+struct Rates {
+  double dpx, dpy, dE, scale_p, scale_e;
+};
+
+Rates rates(const GasStore& s) {
+  Rates r{0, 0, 0, 0, 0};
+  for (std::size_t i = 0; i < s.count; ++i) {
+    r.dpx += s.m[i] * s.ax[i];
+    r.dpy += s.m[i] * s.ay[i];
+    r.dE += s.m[i] * (s.vx[i] * s.ax[i] + s.vy[i] * s.ay[i] + s.du[i]);
+    r.scale_p += s.m[i] * std::hypot(s.ax[i], s.ay[i]);
+    r.scale_e += s.m[i] * (std::abs(s.vx[i] * s.ax[i] + s.vy[i] * s.ay[i]) + std::abs(s.du[i]));
+  }
+  return r;
+}
+
+TEST(SphConservation, MomentumAndEnergyRatesVanishPairwise) {
+  for (const KernelKind k : {KernelKind::cubic_spline, KernelKind::wendland_c2}) {
+    GasStore s = random_cloud(400, 42);
+    SchemeParams p;
+    p.kernel = k;
+    p.eta = k == KernelKind::cubic_spline ? 1.2 : 1.6;
+    p.alpha_initial = 0.7;  // viscosity on from the start
+    p.alpha_u = 1.0;
+    GasDynamics g(s, {IdealGas{1.4}, IdealGas{5.0 / 3.0}}, p, Boundaries{});
+    g.initialise();
+    const Rates r = rates(s);
+    EXPECT_LT(std::abs(r.dpx), 1e-14 * r.scale_p);
+    EXPECT_LT(std::abs(r.dpy), 1e-14 * r.scale_p);
+    EXPECT_LT(std::abs(r.dE), 1e-14 * r.scale_e);
+    EXPECT_GT(r.scale_e, 0.0);
+  }
+}
+
+// With periodic images the pair terms across the boundary are computed from shifted
+// coordinates, so the cancellation is to round-off of the shifted differences only.
+TEST(SphConservation, PeriodicBoxConservesToRoundOff) {
+  GasStore s = random_cloud(400, 7);
+  SchemeParams p;
+  p.alpha_initial = 0.5;
+  Boundaries b;
+  b.x = {BoundaryKind::periodic, 0.0, 1.0};
+  b.y = {BoundaryKind::periodic, 0.0, 1.0};
+  GasDynamics g(s, {IdealGas{1.4}, IdealGas{1.4}}, p, b);
+  g.initialise();
+  const Rates r = rates(s);
+  EXPECT_LT(std::abs(r.dpx), 1e-12 * r.scale_p);
+  EXPECT_LT(std::abs(r.dpy), 1e-12 * r.scale_p);
+  EXPECT_LT(std::abs(r.dE), 1e-12 * r.scale_e);
+}
+
+// The viscosity only heats: in a cold converging flow (P ~ 0) every du/dt is >= 0, and the
+// kinetic energy lost equals the heat gained.
+TEST(SphConservation, ViscosityOnlyHeats) {
+  GasStore s;
+  const ic::Points pts = ic::hex_lattice(-1, 1, -1, 1, 20, 24);
+  for (std::size_t k = 0; k < pts.x.size(); ++k)
+    s.add(pts.x[k], pts.y[k], -pts.x[k], -pts.y[k], 1.0 / 480, 0.1, 1e-12, 0);
+  SchemeParams p;
+  p.alpha_initial = 1.0;
+  p.alpha_u = 0.0;
+  GasDynamics g(s, {IdealGas{1.4}}, p, Boundaries{});
+  g.initialise();
+  double heat = 0, work = 0;
+  for (std::size_t i = 0; i < s.count; ++i) {
+    EXPECT_GE(s.du[i], -1e-12) << "particle " << i;
+    heat += s.m[i] * s.du[i];
+    work += s.m[i] * (s.vx[i] * s.ax[i] + s.vy[i] * s.ay[i]);
+  }
+  EXPECT_GT(heat, 0.0);
+  EXPECT_NEAR(work, -heat, 1e-13 * heat);
+}
+
+// After the h solve every particle satisfies h = eta (m / rho)^(1/2) to the Newton tolerance,
+// and Omega matches the definition 1 + h/(2 rho) d rho / dh by a finite difference.
+TEST(SphConservation, SmoothingLengthConsistentWithDensity) {
+  GasStore s = random_cloud(300, 3);
+  SchemeParams p;
+  GasDynamics g(s, {IdealGas{1.4}, IdealGas{1.4}}, p, Boundaries{});
+  g.initialise();
+  for (std::size_t i = 0; i < s.count; ++i)
+    EXPECT_NEAR(s.h[i], p.eta * std::sqrt(s.m[i] / s.rho[i]), 2e-4 * s.h[i]) << "i=" << i;
+  // Omega of one particle against a finite difference of its summation density in h.
+  const std::size_t i = 150;
+  auto rho_at = [&](double h) {
+    double r = 0.0;
+    for (std::size_t j = 0; j < s.count; ++j)
+      r += s.m[j] * kernel_w<CubicSpline>(std::hypot(s.x[i] - s.x[j], s.y[i] - s.y[j]), h);
+    return r;
+  };
+  const double h = s.h[i], eps = 1e-7 * h;
+  const double omega = 1.0 + h / (2.0 * s.rho[i]) * (rho_at(h + eps) - rho_at(h - eps)) / (2 * eps);
+  EXPECT_NEAR(s.omega[i], omega, 1e-6);
+}
+
+// A linear pressure field P = P0 + g x on a hex lattice at rest, strained along x by a factor
+// `stretch` (as the gas in a planar rarefaction): the IAD pressure force gives a_x = -g / rho
+// exactly (to round-off) away from the patch edges. The grad-h kernel gradient is exact on the
+// unstrained lattice (there Omega equals the isotropic first moment of grad W), but not once
+// the lattice is strained: Omega is a scalar and the moments along and across differ.
+double linear_pressure_acceleration_error(GradientKind grad, double stretch) {
+  GasStore s;
+  const int nx = 30, ny = 56;
+  const double d = 1.0 / 40, dx = stretch * d, dy = d * std::sqrt(3.0) / 2.0;
+  const ic::Points pts = ic::hex_lattice(0, nx * dx, 0, ny * dy, nx, ny);
+  SchemeParams p;
+  p.gradient = grad;
+  p.alpha_u = 0.0;
+  double m, h;
+  ic::lattice_consistent_mass(p.kernel, dx, dy, true, 1.0, p.eta, m, h);
+  for (std::size_t k = 0; k < pts.x.size(); ++k) s.add(pts.x[k], pts.y[k], 0, 0, m, h, 1.0, 0);
+  GasDynamics g(s, {IdealGas{1.4}}, p, Boundaries{});
+  g.initialise();
+  const double p0 = 10.0, grad_p = 2.0;
+  for (std::size_t i = 0; i < s.count; ++i) s.u[i] = (p0 + grad_p * s.x[i]) / (0.4 * s.rho[i]);
+  g.initialise();
+  double worst = 0.0;
+  const double edge = 3.0 * kSupport * h;
+  for (std::size_t i = 0; i < s.count; ++i) {
+    if (s.x[i] < edge || s.x[i] > nx * dx - edge || s.y[i] < edge || s.y[i] > ny * dy - edge)
+      continue;
+    worst = std::max(worst, std::abs(s.ax[i] * s.rho[i] / -grad_p - 1.0));
+    EXPECT_LT(std::abs(s.ay[i]), 1e-9);
+  }
+  return worst;
+}
+
+TEST(SphIad, LinearPressureGradientIsExact) {
+  for (double stretch : {1.0, 2.5}) {
+    EXPECT_LT(linear_pressure_acceleration_error(GradientKind::iad, stretch), 1e-9) << stretch;
+  }
+  EXPECT_LT(linear_pressure_acceleration_error(GradientKind::kernel, 1.0), 1e-9);
+  const double e_strained = linear_pressure_acceleration_error(GradientKind::kernel, 2.5);
+  std::printf("grad-h kernel gradient on a 2.5:1 strained hex lattice: error %.4f\n", e_strained);
+  EXPECT_GT(e_strained, 1e-3);  // measured 0.0046: five orders above the IAD residual
+}
+
+TEST(SphEos, PetnChargeStartsAtFifteenGigapascal) {
+  // Lanari & Fakhimi 2015 Sec. 2.2: rho = 1320 kg/m^3, e = 5.73 MJ/kg, gamma = 3 -> 15.1 GPa,
+  // sound speed about 5.86 km/s.
+  const EosState st = evaluate(Eos{IdealGas{3.0}}, 1320.0, 5.73e6);
+  EXPECT_NEAR(st.pressure_pa, 15.1e9, 0.05e9);
+  EXPECT_NEAR(st.sound_speed_m_per_s, 5.86e3, 0.01e3);
+  EXPECT_DOUBLE_EQ(internal_energy(Eos{IdealGas{3.0}}, 1320.0, st.pressure_pa), 5.73e6);
+}
+
+}  // namespace
+}  // namespace rb::sph

@@ -1,0 +1,96 @@
+// The exact references against published values: Toro's Riemann tests (Toro 2009, Table 4.2)
+// and the Sedov-Taylor energy constant (Kamm & Timmes 2007, LA-UR-07-2849, Table 3).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "modules/sph/exact/riemann.hpp"
+#include "modules/sph/exact/sedov.hpp"
+
+namespace rb::sph::exact {
+namespace {
+
+TEST(SphExactRiemann, ToroStarStates) {
+  struct Case {
+    Primitive l, r;
+    double p_star, u_star;
+  };
+  // Toro 2009 Table 4.2 (gamma = 1.4), p* and u* to the digits printed there.
+  const Case cases[] = {
+      {{1.0, 0.0, 1.0}, {0.125, 0.0, 0.1}, 0.30313, 0.92745},        // Test 1 (Sod)
+      {{1.0, -2.0, 0.4}, {1.0, 2.0, 0.4}, 0.00189, 0.0},              // Test 2 (123)
+      {{1.0, 0.0, 1000.0}, {1.0, 0.0, 0.01}, 460.894, 19.5975},       // Test 3
+      {{1.0, 0.0, 0.01}, {1.0, 0.0, 100.0}, 46.0950, -6.19633},       // Test 4
+      {{5.99924, 19.5975, 460.894}, {5.99242, -6.19633, 46.0950}, 1691.64, 8.68975},  // Test 5
+  };
+  for (const Case& c : cases) {
+    const RiemannSolution s(c.l, c.r, 1.4);
+    EXPECT_NEAR(s.p_star(), c.p_star, 6e-6 * c.p_star + 6e-6);
+    EXPECT_NEAR(s.u_star(), c.u_star, 6e-6 * std::abs(c.u_star) + 6e-6);
+  }
+}
+
+TEST(SphExactRiemann, SodSampledStates) {
+  const RiemannSolution s({1.0, 0.0, 1.0}, {0.125, 0.0, 0.1}, 1.4);
+  // Left and right star densities (Toro Table 4.3: 0.42632, 0.26557).
+  EXPECT_NEAR(s.sample(0.5).rho, 0.42632, 1e-5);
+  EXPECT_NEAR(s.sample(1.5).rho, 0.26557, 1e-5);
+  EXPECT_NEAR(s.sample(-2.0).rho, 1.0, 0.0);
+  EXPECT_NEAR(s.sample(2.0).rho, 0.125, 0.0);
+  // Inside the fan: the Riemann invariant u + 2c/(gamma-1) is the left state's, u - c = x/t.
+  for (double xi : {-1.1, -0.8, -0.4, -0.1}) {
+    const Primitive w = s.sample(xi);
+    const double c = std::sqrt(1.4 * w.p / w.rho);
+    EXPECT_NEAR(w.u + 5.0 * c, 5.0 * std::sqrt(1.4), 1e-12);
+    EXPECT_NEAR(w.u - c, xi, 1e-12);
+  }
+}
+
+TEST(SphExactRiemann, VacuumFrontMovesAtEscapeSpeed) {
+  const double g = 3.0, rho = 1320.0, p = 1.5127e10;
+  const RiemannSolution s({rho, 0.0, p}, {0.0, 0.0, 0.0}, g);
+  const double c = std::sqrt(g * p / rho);
+  EXPECT_NEAR(s.right_front_speed(), 2.0 * c / (g - 1.0), 1e-9 * c);
+  EXPECT_GT(s.sample(0.999 * 2.0 * c / (g - 1.0)).rho, 0.0);
+  EXPECT_EQ(s.sample(1.001 * 2.0 * c / (g - 1.0)).rho, 0.0);
+}
+
+TEST(SphExactRiemann, VacuumGenerationWhenStatesSeparateFast) {
+  const RiemannSolution s({1.0, -10.0, 0.4}, {1.0, 10.0, 0.4}, 1.4);
+  EXPECT_TRUE(s.vacuum_generated());
+  EXPECT_EQ(s.sample(0.0).rho, 0.0);
+}
+
+TEST(SphExactSedov, EnergyConstantMatchesPublishedValues) {
+  // Kamm & Timmes 2007, uniform density, gamma = 1.4: alpha = 1.0775 (planar), 0.9840
+  // (cylindrical), 0.8511 (spherical); gamma = 5/3 spherical xi0 = 1.1517 (Sedov 1959).
+  EXPECT_NEAR(SedovSolution(1.4, 1).alpha(), 1.0775, 2e-4);
+  EXPECT_NEAR(SedovSolution(1.4, 2).alpha(), 0.9840, 2e-4);
+  EXPECT_NEAR(SedovSolution(1.4, 3).alpha(), 0.8511, 2e-4);
+  EXPECT_NEAR(SedovSolution(5.0 / 3.0, 3).xi0(), 1.1517, 2e-4);
+}
+
+// The sampled profile carries the energy it was normalised with, and the jump conditions hold
+// at the shock: an independent check of the table and of shock_radius().
+TEST(SphExactSedov, ProfileCarriesTheEnergyAndJumps) {
+  for (double g : {1.4, 3.0}) {
+    const SedovSolution s(g, 2);
+    const double E = 1.0, rho0 = 1.0, t = 0.1, R = s.shock_radius(t, E, rho0);
+    double e = 0.0;
+    const int n = 200000;
+    for (int k = 0; k < n; ++k) {
+      const double r = (k + 0.5) * R / n;
+      const auto st = s.state(r, t, E, rho0);
+      e += (0.5 * st.rho * st.u * st.u + st.p / (g - 1.0)) * 2.0 * std::numbers::pi * r * (R / n);
+    }
+    EXPECT_NEAR(e, E, 2e-4) << "gamma=" << g;
+    const auto post = s.state(R * (1 - 1e-12), t, E, rho0);
+    EXPECT_NEAR(post.rho, rho0 * (g + 1) / (g - 1), 1e-6);
+    const double rdot = 0.5 * R / t;
+    EXPECT_NEAR(post.u, 2.0 * rdot / (g + 1), 1e-6 * rdot);
+  }
+}
+
+}  // namespace
+}  // namespace rb::sph::exact
