@@ -11,6 +11,8 @@ struct Scene {
   /// The finite-element mesh (filled by the fem module; empty otherwise).
   FemNodeStore fem_nodes;
   FemElementStore fem_elements;
+  /// The gas particles (filled by the sph module; empty otherwise).
+  GasStore gas;
   /// Bumped whenever the disk store is reordered, so that index-based structures held
   /// elsewhere (coupling pair lists) know to rebuild.
   std::uint64_t disk_order_epoch = 0;

@@ -151,4 +151,45 @@ struct FemElementStore {
   }
 };
 
+/// Gas particles of the smoothed-particle module (modules/sph). Plain data: the laws live in
+/// modules/sph. Indices [0, count) are gas particles; [count, total()) are boundary images
+/// (mirror copies across reflecting walls, periodic copies) that the sph module appends and
+/// refreshes: output, hashing and coupling use [0, count) only. Between the predict and
+/// integrate stages vx, vy, u hold the predicted end-of-step values (those the forces are
+/// computed with). A coupling module adds forces to fx_ext / fy_ext in the coupling stage (the
+/// sph module clears them in its predict stage) and reads x, y, vx, vy, m, h.
+/// Plane, unit thickness: masses in kg/m, forces in N/m.
+struct GasStore {
+  std::size_t count = 0;                ///< number of gas particles; images follow
+  std::vector<std::uint64_t> id;        ///< stable identity (survives reordering)
+  std::vector<std::uint32_t> material;  ///< index into the sph module's EOS list
+  std::vector<double> x, y;             ///< position, m
+  std::vector<double> vx, vy;           ///< velocity, m/s
+  std::vector<double> m;                ///< mass, kg/m
+  std::vector<double> h;                ///< smoothing length, m
+  std::vector<double> rho;              ///< summation density, kg/m^3
+  std::vector<double> u;                ///< specific internal energy, J/kg
+  std::vector<double> p;                ///< pressure, Pa
+  std::vector<double> cs;               ///< sound speed, m/s
+  std::vector<double> omega;            ///< grad-h factor Omega (Price 2012 Eq. 29)
+  std::vector<double> ax, ay;           ///< acceleration, m/s^2
+  std::vector<double> du;               ///< du/dt, W/kg
+  std::vector<double> fx_ext, fy_ext;   ///< external force from coupling, N/m
+  std::vector<double> alpha;            ///< artificial viscosity coefficient (switch state)
+  std::vector<double> div_v;            ///< velocity divergence, 1/s
+  std::vector<double> curl_v;           ///< velocity curl (z component), 1/s
+  std::size_t size() const { return count; }
+  std::size_t total() const { return x.size(); }
+  template <class V>
+  void visit_fields(V&& v) {
+    v("id", id); v("material", material); v("x", x); v("y", y); v("vx", vx); v("vy", vy);
+    v("m", m); v("h", h); v("rho", rho); v("u", u); v("p", p); v("cs", cs); v("omega", omega);
+    v("ax", ax); v("ay", ay); v("du", du); v("fx_ext", fx_ext); v("fy_ext", fy_ext);
+    v("alpha", alpha); v("div_v", div_v); v("curl_v", curl_v);
+  }
+  void resize(std::size_t n) {
+    visit_fields([n](auto, auto& f) { f.resize(n); });
+  }
+};
+
 }  // namespace rb

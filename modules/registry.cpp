@@ -2,6 +2,7 @@
 
 #include "modules/dem/dem_module.hpp"
 #include "modules/fem/fem_module.hpp"
+#include "modules/sph/sph_module.hpp"
 
 namespace rb {
 
@@ -10,6 +11,8 @@ const ModuleRegistry& module_registry() {
       {"dem", "bonded-disk rock (Lanari & Fakhimi 2015, 2.1)", &dem::make_dem_module},
       {"fem", "explicit plane-strain quadrilaterals, the copper liner (Lanari & Fakhimi 2015, 6)",
        &fem::make_fem_module},
+      {"sph", "smoothed-particle gas dynamics, the detonation gas (Lanari & Fakhimi 2015, 2.2)",
+       &sph::make_sph_module},
   };
   return registry;
 }

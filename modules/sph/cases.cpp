@@ -124,9 +124,9 @@ Problem sedov(const SedovSpec& s, const SchemeParams& params) {
   double wsum = 0.0;
   std::vector<double> w(pb.store.count, 0.0);
   for (std::size_t i = 0; i < pb.store.count; ++i) {
-    const double r = std::hypot(pb.store.x[i], pb.store.y[i]);
-    w[i] = params.kernel == KernelKind::cubic_spline ? kernel_w<CubicSpline>(r, h)
-                                                      : kernel_w<WendlandC2>(r, h);
+    const double r = std::hypot(pb.store.x[i], pb.store.y[i]), hd = s.deposit_h_factor * h;
+    w[i] = params.kernel == KernelKind::cubic_spline ? kernel_w<CubicSpline>(r, hd)
+                                                      : kernel_w<WendlandC2>(r, hd);
     wsum += m * w[i];
   }
   for (std::size_t i = 0; i < pb.store.count; ++i) pb.store.u[i] += s.energy_j * w[i] / wsum;

@@ -66,7 +66,9 @@ enum class Layout { square, hex, glass };
 /// Cylindrical blast: energy E (J per metre) released at the origin of a uniform gas of density
 /// rho0 at pressure p_background in the periodic box [-half, half]^2, n_side^2 particles
 /// (hex: n_side per row and the nearest even row count), energy spread over the particles
-/// within 2 h of the origin with weights W(r, h).
+/// within 2 h_dep of the origin with weights W(r, h_dep), h_dep = deposit_h_factor * h (a point
+/// release as far as the lattice allows: a wider hot region starts the shock ahead of the
+/// similarity solution by about its radius).
 struct SedovSpec {
   double gamma = 1.4;
   double energy_j = 1.0;
@@ -74,7 +76,8 @@ struct SedovSpec {
   double p_background = 1.0e-6;
   double half_width_m = 0.5;
   int n_side = 100;
-  Layout layout = Layout::square;
+  Layout layout = Layout::hex;
+  double deposit_h_factor = 1.0;
 };
 Problem sedov(const SedovSpec& spec, const SchemeParams& params);
 

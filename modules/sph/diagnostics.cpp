@@ -54,7 +54,7 @@ SedovErrors sedov_errors(const GasStore& s, const exact::SedovSolution& ex, doub
   const double R = ex.shock_radius(t, energy, rho0), rw = 1.25 * R;
   e.r_exact = R;
   const auto nb = static_cast<std::size_t>(std::ceil(rw / bin));
-  std::vector<double> bsum(nb, 0.0), berr(nb, 0.0);
+  std::vector<double> bsum(nb, 0.0), bvel(nb, 0.0);
   std::vector<int> bcnt(nb, 0);
   double vol = 0.0, sa = 0.0, sp = 0.0;
   std::size_t np = 0;
@@ -70,6 +70,7 @@ SedovErrors sedov_errors(const GasStore& s, const exact::SedovSolution& ex, doub
     ++np;
     const auto k = std::min(nb - 1, static_cast<std::size_t>(r / bin));
     bsum[k] += s.rho[i];
+    if (r > 0) bvel[k] += (s.x[i] * s.vx[i] + s.y[i] * s.vy[i]) / r;
     ++bcnt[k];
   }
   if (vol > 0) e.l1_rho = sa / vol;
@@ -98,6 +99,19 @@ SedovErrors sedov_errors(const GasStore& s, const exact::SedovSolution& ex, doub
     if (prof[k + 1] <= half) {
       const double ra = (k + 0.5) * bin, rb = (k + 1.5) * bin;
       e.r_shock = ra + (prof[k] - half) / (prof[k] - prof[k + 1]) * (rb - ra);
+      break;
+    }
+  }
+  // Velocity front: outermost bin whose mean radial velocity exceeds half the exact value just
+  // behind the shock, interpolated to the crossing.
+  const double v2 = ex.state(R * (1.0 - 1e-9), t, energy, rho0).u;
+  e.r_shock_velocity = 0.0;
+  for (std::size_t k = nb; k-- > 1;) {
+    const double vk = bcnt[k] ? bvel[k] / bcnt[k] : 0.0;
+    const double vp = bcnt[k - 1] ? bvel[k - 1] / bcnt[k - 1] : 0.0;
+    if (vp >= 0.5 * v2 && vk < 0.5 * v2) {
+      const double ra = (k - 0.5) * bin, rb = (k + 0.5) * bin;
+      e.r_shock_velocity = ra + (vp - 0.5 * v2) / (vp - vk) * (rb - ra);
       break;
     }
   }

@@ -32,7 +32,11 @@ struct SedovErrors {
   double peak_rho = 0.0;         ///< maximum of the binned profile
   double r_peak = 0.0;           ///< radius of that maximum
   double r_shock = 0.0;          ///< outer radius where the binned profile falls to
-                                 ///< (peak + rho0) / 2
+                                 ///< (peak + rho0) / 2 (biased outward by ~h: the summation
+                                 ///< density spreads the shell ahead of the particles)
+  double r_shock_velocity = 0.0; ///< outer radius where the binned radial velocity falls to
+                                 ///< half the exact post-shock value (particle velocities carry
+                                 ///< no kernel smearing)
   double r_exact = 0.0;
 };
 SedovErrors sedov_errors(const GasStore& s, const exact::SedovSolution& ex, double t,

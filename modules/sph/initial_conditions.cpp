@@ -6,7 +6,8 @@
 #include <numeric>
 #include <stdexcept>
 
-#include "modules/sph/engine_shim.hpp"
+#include "engine/grid.hpp"
+#include "engine/parallel.hpp"
 
 namespace rb::sph::ic {
 
@@ -114,7 +115,7 @@ Points relaxed_box(double x0, double x1, double y0, double y1, int n, std::uint6
       }
     }
     std::vector<double> reach(ex.size(), 0.5 * support);
-    const shim::PairList pl = shim::find_pairs(ex, ey, reach, 0.0);
+    const rb::PairList pl = rb::find_pairs(ex, ey, reach, 0.0);
     std::fill(gx.begin(), gx.end(), 0.0);
     std::fill(gy.begin(), gy.end(), 0.0);
     for (std::size_t k = 0; k < pl.i.size(); ++k) {
@@ -207,7 +208,7 @@ void lattice_consistent_mass(KernelKind k, double dx, double dy, bool hex, doubl
 void add_particles(GasStore& s, const Points& pts, double mass, double h,
                    const std::function<double(double, double)>& u, std::uint32_t mat) {
   for (std::size_t k = 0; k < pts.x.size(); ++k)
-    s.add(pts.x[k], pts.y[k], 0.0, 0.0, mass, h, u(pts.x[k], pts.y[k]), mat);
+    add_particle(s, pts.x[k], pts.y[k], 0.0, 0.0, mass, h, u(pts.x[k], pts.y[k]), mat);
 }
 
 }  // namespace rb::sph::ic

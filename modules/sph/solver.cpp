@@ -1,6 +1,7 @@
 #include "modules/sph/solver.hpp"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -72,10 +73,10 @@ void GasDynamics::initialise() {
   compute_critical_dt();
 }
 
-void GasDynamics::predict(double dt_s) {
+void GasDynamics::predict(double dt_s, bool zero_external) {
   dt_ = dt_s;
   const double half = 0.5 * dt_s;
-  shim::parallel_for(s_.count, [&](std::size_t b, std::size_t e) {
+  rb::parallel_for(s_.count, [&](std::size_t b, std::size_t e) {
     for (std::size_t i = b; i < e; ++i) {
       vx_half_[i] = s_.vx[i] + half * s_.ax[i];
       vy_half_[i] = s_.vy[i] + half * s_.ay[i];
@@ -87,8 +88,10 @@ void GasDynamics::predict(double dt_s) {
       s_.u[i] = u_half_[i] + half * s_.du[i];
       // dh/dt = (h / d) div v for h proportional to rho^(-1/d): a starting guess for Newton.
       s_.h[i] = std::min(h_max_, s_.h[i] * std::exp(0.5 * s_.div_v[i] * dt_s));
-      s_.fx_ext[i] = 0.0;
-      s_.fy_ext[i] = 0.0;
+      if (zero_external) {
+        s_.fx_ext[i] = 0.0;
+        s_.fy_ext[i] = 0.0;
+      }
     }
   });
   // Walls: a particle that crossed one (possible only if the images could not stop it within
@@ -115,7 +118,7 @@ void GasDynamics::predict(double dt_s) {
 
 void GasDynamics::update_neighbours() {
   if (lists_valid_) {
-    const double d2 = shim::ordered_max(s_.count, [&](std::size_t b, std::size_t e) {
+    const double d2 = rb::ordered_max(s_.count, [&](std::size_t b, std::size_t e) {
       double m = 0.0;
       for (std::size_t i = b; i < e; ++i) {
         const double dx = s_.x[i] - x_build_[i], dy = s_.y[i] - y_build_[i];
@@ -151,8 +154,13 @@ void GasDynamics::make_images() {
     const AxisBoundary& ab = axis == 0 ? bounds_.x : bounds_.y;
     if (ab.kind == BoundaryKind::open) continue;
     const double len = ab.hi_m - ab.lo_m;
-    if (layer >= len)
-      throw std::runtime_error("sph: domain narrower than one neighbour layer along an axis");
+    if (ab.kind == BoundaryKind::walls && layer >= len)
+      throw std::runtime_error("sph: walls closer together than one neighbour layer");
+    // A periodic axis narrower than the layer (a thin strip whose gas has expanded) needs
+    // images several periods away.
+    const int periods = ab.kind == BoundaryKind::periodic
+                            ? static_cast<int>(std::ceil(layer / len))
+                            : 1;
     const std::size_t n_now = all.size();
     for (std::size_t k = 0; k < n_now; ++k) {
       const Src src = all[k];
@@ -170,8 +178,10 @@ void GasDynamics::make_images() {
         all.push_back(img);
       };
       if (ab.kind == BoundaryKind::periodic) {
-        if (q - ab.lo_m < layer) push(1.0, len);
-        if (ab.hi_m - q < layer) push(1.0, -len);
+        for (int m = 0; m < periods; ++m) {
+          if (q - ab.lo_m + m * len < layer) push(1.0, (m + 1) * len);
+          if (ab.hi_m - q + m * len < layer) push(1.0, -(m + 1) * len);
+        }
       } else {
         if (q - ab.lo_m < layer) push(-1.0, 2.0 * ab.lo_m);
         if (ab.hi_m - q < layer) push(-1.0, 2.0 * ab.hi_m);
@@ -188,7 +198,7 @@ void GasDynamics::make_images() {
 
 void GasDynamics::refresh_image_kinematics() {
   const std::size_t n = s_.count;
-  shim::parallel_for(images_.size(), [&](std::size_t b, std::size_t e) {
+  rb::parallel_for(images_.size(), [&](std::size_t b, std::size_t e) {
     for (std::size_t k = b; k < e; ++k) {
       const Image& im = images_[k];
       const std::size_t g = n + k, i = im.source;
@@ -202,7 +212,7 @@ void GasDynamics::refresh_image_kinematics() {
 
 void GasDynamics::refresh_image_scalars() {
   const std::size_t n = s_.count;
-  shim::parallel_for(images_.size(), [&](std::size_t b, std::size_t e) {
+  rb::parallel_for(images_.size(), [&](std::size_t b, std::size_t e) {
     for (std::size_t k = b; k < e; ++k) {
       const std::size_t g = n + k, i = images_[k].source;
       s_.id[g] = s_.id[i];
@@ -227,7 +237,7 @@ void GasDynamics::refresh_image_scalars() {
 
 void GasDynamics::refresh_image_accelerations() {
   const std::size_t n = s_.count;
-  shim::parallel_for(images_.size(), [&](std::size_t b, std::size_t e) {
+  rb::parallel_for(images_.size(), [&](std::size_t b, std::size_t e) {
     for (std::size_t k = b; k < e; ++k) {
       const Image& im = images_[k];
       const std::size_t g = n + k, i = im.source;
@@ -263,30 +273,72 @@ void GasDynamics::rebuild() {
   for (std::size_t k = 0; k < nt; ++k)
     reach[k] = kSupport * s_.h[k] * (1.0 + params_.reach_margin);
   // The grid returns pairs with r < q_a + q_b + pad; we need r < max(R_a, R_b) + pad with
-  // R = reach. With q = R - min(R) / 2, q_a + q_b = max(R) + (min(R_a, R_b) - min(R)) >= max(R),
-  // a superset for any spread of h that is tight (q = R / 2) where h is uniform.
+  // R = reach. The grid sizes its cells by the largest reach of a call, and smoothing lengths
+  // vary by factors of several (across shocks, contacts, into vacuum), so the particles are
+  // split into classes of R within a factor 2 (m_c = the smallest R of class c) and the grid is
+  // asked within each class and between each two. With q = R - m_c / 2 for class c (and for both
+  // sides of a pair of classes c < d), q_a + q_b = max(R) + min(R) - m_c >= max(R): a superset
+  // for any spread of h, tight (q = R / 2) where h is uniform.
   double rmin = std::numeric_limits<double>::infinity();
   for (std::size_t k = 0; k < nt; ++k) rmin = std::min(rmin, reach[k]);
-  std::vector<double>& q = scratch_query_;
-  q.resize(nt);
-  for (std::size_t k = 0; k < nt; ++k) q[k] = reach[k] - 0.5 * rmin;
-  const double tfp = now_s();
-  shim::PairList cand = shim::find_pairs(s_.x, s_.y, q, pad_);
-  if (std::getenv("SPH_DEBUG")) std::fprintf(stderr, "find_pairs n=%zu pairs=%zu pad=%g t=%g\n", nt, cand.i.size(), pad_, now_s() - tfp);
-  // Keep the pairs that can interact before the next rebuild: r < max(reach) + pad, at least
-  // one real particle (real particles have the lower indices, so a is real).
+  constexpr int kClasses = 8;
+  std::array<std::vector<std::uint32_t>, kClasses> members;
+  std::array<double, kClasses> cmin;
+  cmin.fill(std::numeric_limits<double>::infinity());
+  for (std::size_t k = 0; k < nt; ++k) {
+    int c = 0;
+    while (c + 1 < kClasses && reach[k] >= rmin * static_cast<double>(2 << c)) ++c;
+    members[c].push_back(static_cast<std::uint32_t>(k));
+    cmin[c] = std::min(cmin[c], reach[k]);
+  }
+  struct Sub {
+    std::vector<double> x, y, r;
+  };
+  std::array<Sub, kClasses> sub;
+  for (int c = 0; c < kClasses; ++c)
+    for (std::uint32_t k : members[c]) {
+      sub[c].x.push_back(s_.x[k]);
+      sub[c].y.push_back(s_.y[k]);
+      sub[c].r.push_back(reach[k]);
+    }
+  auto shifted = [&](int c, double m) {
+    std::vector<double> v(sub[c].r);
+    for (double& r : v) r -= 0.5 * m;
+    return v;
+  };
   pa_.clear();
   pb_.clear();
-  for (std::size_t p = 0; p < cand.i.size(); ++p) {
-    const std::uint32_t a = cand.i[p], b = cand.j[p];
-    if (a >= n) continue;
-    const double dx = s_.x[a] - s_.x[b], dy = s_.y[a] - s_.y[b];
-    const double lim = std::max(reach[a], reach[b]) + pad_;
-    if (dx * dx + dy * dy < lim * lim) {
-      pa_.push_back(a);
-      pb_.push_back(b);
+  const double tfp = now_s();
+  std::size_t ncand = 0;
+  auto keep = [&](const rb::PairList& pl, const std::vector<std::uint32_t>& ma,
+                  const std::vector<std::uint32_t>& mb) {
+    ncand += pl.size();
+    for (std::size_t t = 0; t < pl.size(); ++t) {
+      const std::uint32_t i = ma[pl.i[t]], j = mb[pl.j[t]];
+      const std::uint32_t a = std::min(i, j), b = std::max(i, j);
+      if (a >= n) continue;  // two images
+      const double dx = s_.x[a] - s_.x[b], dy = s_.y[a] - s_.y[b];
+      const double lim = std::max(reach[a], reach[b]) + pad_;
+      if (dx * dx + dy * dy < lim * lim) {
+        pa_.push_back(a);
+        pb_.push_back(b);
+      }
     }
+  };
+  for (int c = 0; c < kClasses; ++c) {
+    if (members[c].size() < 2) continue;
+    keep(rb::find_pairs(sub[c].x, sub[c].y, shifted(c, cmin[c]), pad_), members[c], members[c]);
   }
+  for (int c = 0; c < kClasses; ++c)
+    for (int d = c + 1; d < kClasses; ++d) {
+      if (members[c].empty() || members[d].empty()) continue;
+      keep(rb::find_cross_pairs(sub[c].x, sub[c].y, shifted(c, cmin[c]), sub[d].x, sub[d].y,
+                                shifted(d, cmin[c]), pad_),
+           members[c], members[d]);
+    }
+  if (std::getenv("SPH_DEBUG"))
+    std::fprintf(stderr, "grid+keep: %zu points, %zu candidates, %zu kept, %.4f s\n", nt, ncand,
+                 pa_.size(), now_s() - tfp);
   // Incidence lists of real particles, each in increasing pair order (fixed gather order).
   inc_offset_.assign(n + 1, 0);
   for (std::size_t p = 0; p < pa_.size(); ++p) {
@@ -343,13 +395,13 @@ void GasDynamics::density_pass(bool& need_rebuild) {
   c01_.resize(nt);
   c11_.resize(nt);
   dpack_.resize(nt);
-  shim::parallel_for(nt, [&](std::size_t b, std::size_t e) {
+  rb::parallel_for(nt, [&](std::size_t b, std::size_t e) {
     for (std::size_t j = b; j < e; ++j)
       dpack_[j] = {s_.x[j], s_.y[j], s_.vx[j], s_.vy[j], s_.ax[j], s_.ay[j], s_.m[j], 0.0};
   });
   const DensityPack* dp = dpack_.data();
   const std::uint32_t* nbr = inc_other_.data();
-  shim::parallel_for(n, [&](std::size_t b, std::size_t e) {
+  rb::parallel_for(n, [&](std::size_t b, std::size_t e) {
     for (std::size_t i = b; i < e; ++i) {
       const DensityPack& me = dp[i];
       const double xi = me.x, yi = me.y, vxi = me.vx, vyi = me.vy;
@@ -519,7 +571,7 @@ void GasDynamics::force_pass() {
   const std::size_t np = pa_.size(), nt = s_.total();
   const double beta = params_.beta, alpha_u = params_.alpha_u;
   fpack_.resize(nt);
-  shim::parallel_for(nt, [&](std::size_t b, std::size_t e) {
+  rb::parallel_for(nt, [&](std::size_t b, std::size_t e) {
     for (std::size_t j = b; j < e; ++j) {
       const double ro = s_.omega[j] * s_.rho[j];
       const double c00 = kIad ? c00_[j] : 0.0, c01 = kIad ? c01_[j] : 0.0;
@@ -532,7 +584,7 @@ void GasDynamics::force_pass() {
   });
   const ForcePack* fp = fpack_.data();
   PairOut* out = pair_out_.data();
-  shim::parallel_for(np, [&](std::size_t b0, std::size_t e0) {
+  rb::parallel_for(np, [&](std::size_t b0, std::size_t e0) {
     for (std::size_t p = b0; p < e0; ++p) {
       const ForcePack& A = fp[pa_[p]];
       const ForcePack& B = fp[pb_[p]];
@@ -586,7 +638,7 @@ void GasDynamics::force_pass() {
 void GasDynamics::gather_forces() {
   const std::size_t n = s_.count;
   const PairOut* out = pair_out_.data();
-  shim::parallel_for(n, [&](std::size_t b, std::size_t e) {
+  rb::parallel_for(n, [&](std::size_t b, std::size_t e) {
     for (std::size_t i = b; i < e; ++i) {
       double fx = 0.0, fy = 0.0, du = 0.0, vs = s_.cs[i];
       for (std::uint32_t k = inc_offset_[i]; k < inc_offset_[i + 1]; ++k) {
@@ -642,7 +694,7 @@ void GasDynamics::compute_hydro_forces() {
 
 void GasDynamics::integrate() {
   const double half = 0.5 * dt_;
-  shim::parallel_for(s_.count, [&](std::size_t b, std::size_t e) {
+  rb::parallel_for(s_.count, [&](std::size_t b, std::size_t e) {
     for (std::size_t i = b; i < e; ++i) {
       s_.ax[i] += s_.fx_ext[i] / s_.m[i];
       s_.ay[i] += s_.fy_ext[i] / s_.m[i];
@@ -657,7 +709,7 @@ void GasDynamics::integrate() {
 
 void GasDynamics::compute_critical_dt() {
   const SchemeParams& prm = params_;
-  critical_dt_ = -shim::ordered_max(s_.count, [&](std::size_t b, std::size_t e) {
+  critical_dt_ = -rb::ordered_max(s_.count, [&](std::size_t b, std::size_t e) {
     double best = -std::numeric_limits<double>::infinity();
     for (std::size_t i = b; i < e; ++i) {
       double dt = std::numeric_limits<double>::infinity();
@@ -674,28 +726,28 @@ void GasDynamics::compute_critical_dt() {
 Totals GasDynamics::totals() const {
   Totals t;
   const std::size_t n = s_.count;
-  t.mass_kg = shim::ordered_sum(n, [&](std::size_t b, std::size_t e) {
+  t.mass_kg = rb::ordered_sum(n, [&](std::size_t b, std::size_t e) {
     double s = 0.0;
     for (std::size_t i = b; i < e; ++i) s += s_.m[i];
     return s;
   });
-  t.momentum_x = shim::ordered_sum(n, [&](std::size_t b, std::size_t e) {
+  t.momentum_x = rb::ordered_sum(n, [&](std::size_t b, std::size_t e) {
     double s = 0.0;
     for (std::size_t i = b; i < e; ++i) s += s_.m[i] * s_.vx[i];
     return s;
   });
-  t.momentum_y = shim::ordered_sum(n, [&](std::size_t b, std::size_t e) {
+  t.momentum_y = rb::ordered_sum(n, [&](std::size_t b, std::size_t e) {
     double s = 0.0;
     for (std::size_t i = b; i < e; ++i) s += s_.m[i] * s_.vy[i];
     return s;
   });
-  t.kinetic_j = shim::ordered_sum(n, [&](std::size_t b, std::size_t e) {
+  t.kinetic_j = rb::ordered_sum(n, [&](std::size_t b, std::size_t e) {
     double s = 0.0;
     for (std::size_t i = b; i < e; ++i)
       s += 0.5 * s_.m[i] * (s_.vx[i] * s_.vx[i] + s_.vy[i] * s_.vy[i]);
     return s;
   });
-  t.internal_j = shim::ordered_sum(n, [&](std::size_t b, std::size_t e) {
+  t.internal_j = rb::ordered_sum(n, [&](std::size_t b, std::size_t e) {
     double s = 0.0;
     for (std::size_t i = b; i < e; ++i) s += s_.m[i] * s_.u[i];
     return s;

@@ -23,7 +23,8 @@
 #include <string>
 #include <vector>
 
-#include "modules/sph/engine_shim.hpp"
+#include "engine/grid.hpp"
+#include "engine/parallel.hpp"
 #include "modules/sph/eos.hpp"
 #include "modules/sph/gas_store.hpp"
 #include "modules/sph/kernel.hpp"
@@ -74,7 +75,7 @@ struct SchemeParams {
   double alpha_decay = 0.05;         ///< sigma in tau = 2h / (sigma c); CD10 use 0.1, we decay
                                      ///< twice as slowly (less noise behind shocks)
   double alpha_u = 0.3;              ///< conductivity coefficient (0 switches it off)
-  double reach_margin = 0.1;         ///< neighbour reach = 2 h (1 + margin)
+  double reach_margin = 0.05;        ///< neighbour reach = 2 h (1 + margin)
   double skin = 0.3;                 ///< Verlet skin as a fraction of the mean 2h
 };
 
@@ -106,7 +107,9 @@ class GasDynamics {
   void initialise();
 
   // The stages of one step (the module attaches them to the engine's stages).
-  void predict(double dt_s);   ///< half kick, drift, predicted v*, u*; zeroes fx_ext/fy_ext
+  /// Half kick, drift, predicted v*, u*; zeroes fx_ext/fy_ext unless told to hold them (a
+  /// substep between coupling updates).
+  void predict(double dt_s, bool zero_external = true);
   void update_neighbours();    ///< rebuilds lists when the skin is used up; refreshes images
   void compute_forces() {      ///< h, density, switch, EOS, pair forces, gather (hydro part)
     compute_density();

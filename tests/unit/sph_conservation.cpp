@@ -21,7 +21,7 @@ GasStore random_cloud(int n, std::uint64_t seed) {
     const double vx = ic::uniform01(st) - 0.5, vy = ic::uniform01(st) - 0.5;
     const double m = (0.5 + ic::uniform01(st)) / n;  // masses differ by up to 3x
     const double u = 0.5 + 2.0 * ic::uniform01(st);
-    s.add(x, y, vx, vy, m, 1.2 / std::sqrt(static_cast<double>(n)), u, k % 2);
+    add_particle(s, x, y, vx, vy, m, 1.2 / std::sqrt(static_cast<double>(n)), u, k % 2);
   }
   return s;
 }
@@ -83,7 +83,7 @@ TEST(SphConservation, ViscosityOnlyHeats) {
   GasStore s;
   const ic::Points pts = ic::hex_lattice(-1, 1, -1, 1, 20, 24);
   for (std::size_t k = 0; k < pts.x.size(); ++k)
-    s.add(pts.x[k], pts.y[k], -pts.x[k], -pts.y[k], 1.0 / 480, 0.1, 1e-12, 0);
+    add_particle(s, pts.x[k], pts.y[k], -pts.x[k], -pts.y[k], 1.0 / 480, 0.1, 1e-12, 0);
   SchemeParams p;
   p.alpha_initial = 1.0;
   p.alpha_u = 0.0;
@@ -136,7 +136,7 @@ double linear_pressure_acceleration_error(GradientKind grad, double stretch) {
   p.alpha_u = 0.0;
   double m, h;
   ic::lattice_consistent_mass(p.kernel, dx, dy, true, 1.0, p.eta, m, h);
-  for (std::size_t k = 0; k < pts.x.size(); ++k) s.add(pts.x[k], pts.y[k], 0, 0, m, h, 1.0, 0);
+  for (std::size_t k = 0; k < pts.x.size(); ++k) add_particle(s, pts.x[k], pts.y[k], 0, 0, m, h, 1.0, 0);
   GasDynamics g(s, {IdealGas{1.4}}, p, Boundaries{});
   g.initialise();
   const double p0 = 10.0, grad_p = 2.0;

@@ -1,0 +1,355 @@
+#include "modules/sph/sph_module.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <sstream>
+
+#include "engine/errors.hpp"
+#include "modules/sph/diagnostics.hpp"
+#include "modules/sph/exact/sedov.hpp"
+#include "modules/sph/initial_conditions.hpp"
+
+namespace rb::sph {
+namespace {
+
+exact::Primitive read_state(const CaseNode& n) {
+  return {n.number("density_kg_per_m3", non_negative()), n.number_or("velocity_m_per_s", 0.0, any_number()),
+          n.number("pressure_pa", non_negative())};
+}
+
+cases::Layout read_layout(const CaseNode& n, const std::vector<std::string>& allowed,
+                          const std::string& fallback) {
+  const std::string l = n.choice_or("layout", allowed, fallback);
+  if (l == "square") return cases::Layout::square;
+  if (l == "glass") return cases::Layout::glass;
+  return cases::Layout::hex;  // "hex" and, for a disc, "rings"
+}
+
+SchemeParams read_scheme(const CaseNode& node) {
+  SchemeParams p;
+  const auto sc = node.object_opt("scheme");
+  if (!sc) return p;
+  p.kernel = sc->choice_or("kernel", {"cubic_spline", "wendland_c2"}, "cubic_spline") == "wendland_c2"
+                 ? KernelKind::wendland_c2
+                 : KernelKind::cubic_spline;
+  p.gradient =
+      sc->choice_or("gradient", {"iad", "kernel"}, "iad") == "kernel" ? GradientKind::kernel : GradientKind::iad;
+  p.eta = sc->number_or("h_factor", p.kernel == KernelKind::wendland_c2 ? 1.5 : 1.2, between(0.8, 3.0));
+  p.courant = sc->number_or("courant", p.courant, {0.0, 1.0, true, false});
+  p.force_factor = sc->number_or("force_factor", p.force_factor, {0.0, 1.0, true, false});
+  p.energy_factor = sc->number_or("energy_factor", p.energy_factor, {0.0, 1.0, true, true});
+  p.h_max_m = sc->number_or("h_max_m", p.h_max_m, positive());
+  p.skin = sc->number_or("skin", p.skin, {0.0, 2.0, true, false});
+  if (auto v = sc->object_opt("viscosity")) {
+    p.viscosity_switch = v->boolean_or("switch", p.viscosity_switch);
+    p.alpha_max = v->number_or("alpha_max", p.alpha_max, between(0.0, 10.0));
+    p.alpha_min = v->number_or("alpha_min", p.alpha_min, between(0.0, 10.0));
+    if (p.alpha_min > p.alpha_max) v->fail("alpha_min", "must not exceed alpha_max");
+    p.beta = v->number_or("beta", p.beta, between(0.0, 10.0));
+    p.alpha_decay = v->number_or("decay", p.alpha_decay, {0.0, 10.0, true, false});
+  }
+  p.alpha_u = sc->number_or("conductivity", p.alpha_u, between(0.0, 10.0));
+  return p;
+}
+
+AxisBoundary read_axis(const CaseNode& b, const std::string& key) {
+  AxisBoundary a;
+  const auto n = b.object_opt(key);
+  if (!n) return a;
+  const std::string kind = n->choice("kind", {"open", "walls", "periodic"});
+  a.kind = kind == "walls" ? BoundaryKind::walls : kind == "periodic" ? BoundaryKind::periodic : BoundaryKind::open;
+  if (a.kind != BoundaryKind::open) {
+    const auto r = n->numbers("range_m", 2, any_number());
+    if (!(r[1] > r[0])) n->fail("range_m", "must be [lo, hi] with hi > lo");
+    a.lo_m = r[0];
+    a.hi_m = r[1];
+  }
+  return a;
+}
+
+}  // namespace
+
+SphModule::SphModule(const CaseNode& node, Scene& scene) : scene_(scene) {
+  // Materials by name (object keys come back sorted, so indices are stable).
+  const CaseNode mats = node.object("materials");
+  for (const auto& name : mats.keys()) {
+    const CaseNode m = mats.object(name);
+    m.choice("eos", {"ideal_gas"});
+    material_names_.push_back(name);
+    eos_.push_back(IdealGas{m.number("gamma", {1.0, 10.0, true, false})});
+  }
+  if (eos_.empty()) mats.fail("", "define at least one material, e.g. {\"gas\": {\"eos\": \"ideal_gas\", \"gamma\": 1.4}}");
+  const SchemeParams params = read_scheme(node);
+
+  const CaseNode su = node.object("setup");
+  setup_kind_ = su.choice("kind", {"shock_tube", "sedov", "disc", "rectangle"});
+  const std::string mat = su.choice_or("material", material_names_, material_names_.front());
+  const auto mat_index = static_cast<std::uint32_t>(
+      std::find(material_names_.begin(), material_names_.end(), mat) - material_names_.begin());
+  const double gamma = std::get<IdealGas>(eos_[mat_index]).gamma;
+  cases::Problem pb;
+  if (setup_kind_ == "shock_tube") {
+    tube_.left = read_state(su.object("left"));
+    tube_.right = read_state(su.object("right"));
+    if (!(tube_.left.rho > 0 && tube_.left.p > 0))
+      su.fail("left", "the left state needs density and pressure > 0 (a vacuum goes on the right)");
+    if (tube_.right.rho > 0 && !(tube_.right.p > 0)) su.fail("right", "pressure must be > 0 unless the state is vacuum (density 0)");
+    tube_.gamma = gamma;
+    tube_.n_along = static_cast<int>(su.integer("particles_along_tube", between(8, 1e6)));
+    tube_.rows_low = static_cast<int>(su.integer_or("rows", 6, between(2, 1e4)));
+    if (tube_.rows_low % 2) su.fail("rows", "must be even (hexagonal rows tile the periodic strip in pairs)");
+    const auto xr = su.has("walls_m") ? su.numbers("walls_m", 2, any_number()) : std::vector<double>{-0.75, 0.75};
+    tube_.x0 = su.number_or("diaphragm_m", 0.0, any_number());
+    tube_.x_lo = xr[0];
+    tube_.x_hi = xr[1];
+    if (!(tube_.x_lo < tube_.x0 && tube_.x0 < tube_.x_hi)) su.fail("walls_m", "the diaphragm must lie between the walls");
+    tube_.pressure_step_spacings = su.number_or("pressure_step_spacings", tube_.pressure_step_spacings, non_negative());
+    pb = cases::shock_tube(tube_, params);
+  } else if (setup_kind_ == "sedov") {
+    sedov_.gamma = gamma;
+    sedov_.energy_j = su.number("energy_j_per_m", positive());
+    sedov_.rho0 = su.number("density_kg_per_m3", positive());
+    sedov_.p_background = su.number_or("background_pressure_pa", 1e-6 * sedov_.energy_j, positive());
+    sedov_.half_width_m = su.number("half_width_m", positive());
+    sedov_.n_side = static_cast<int>(su.integer("particles_per_side", between(8, 1e5)));
+    sedov_.layout = read_layout(su, {"hex", "square", "glass"}, "hex");
+    pb = cases::sedov(sedov_, params);
+  } else if (setup_kind_ == "disc") {
+    charge_.gamma = gamma;
+    charge_.n = static_cast<int>(su.integer("particles", between(1, 1e8)));
+    charge_.radius_m = su.number("radius_m", positive());
+    charge_.rho = su.number("density_kg_per_m3", positive());
+    charge_.u_j_per_kg = su.number("specific_energy_j_per_kg", positive());
+    charge_.layout = read_layout(su, {"rings", "glass"}, "rings");
+    charge_.h_max_factor = su.number_or("h_max_factor", charge_.h_max_factor, at_least(1.0));
+    pb = cases::charge_in_vacuum(charge_, params);
+    if (su.has("center_m")) {
+      const auto c = su.numbers("center_m", 2, any_number());
+      for (std::size_t i = 0; i < pb.store.count; ++i) {
+        pb.store.x[i] += c[0];
+        pb.store.y[i] += c[1];
+      }
+    }
+  } else {
+    const auto lo = su.numbers("min_m", 2, any_number()), hi = su.numbers("max_m", 2, any_number());
+    if (!(hi[0] > lo[0] && hi[1] > lo[1])) su.fail("max_m", "must exceed min_m in both coordinates");
+    const int nx = static_cast<int>(su.integer("particles_x", between(2, 1e6)));
+    const double rho = su.number("density_kg_per_m3", positive());
+    const double pres = su.number("pressure_pa", positive());
+    const auto layout = read_layout(su, {"hex", "square", "glass"}, "hex");
+    const double dx = (hi[0] - lo[0]) / nx;
+    const bool hex = layout == cases::Layout::hex;
+    int ny = static_cast<int>(std::lround((hi[1] - lo[1]) / (hex ? dx * std::sqrt(3.0) / 2.0 : dx)));
+    ny = std::max(2, ny + (hex ? ny % 2 : 0));
+    const ic::Points pts = layout == cases::Layout::glass
+                               ? ic::relaxed_box(lo[0], hi[0], lo[1], hi[1], nx * ny, 2024u)
+                               : (hex ? ic::hex_lattice(lo[0], hi[0], lo[1], hi[1], nx, ny)
+                                      : ic::square_lattice(lo[0], hi[0], lo[1], hi[1], nx, ny));
+    double m = rho * pts.area_per_point_m2, h = params.eta * std::sqrt(m / rho);
+    if (layout != cases::Layout::glass)
+      ic::lattice_consistent_mass(params.kernel, dx, (hi[1] - lo[1]) / ny, hex, rho, params.eta, m, h);
+    const double u = pres / ((gamma - 1.0) * rho);
+    ic::add_particles(pb.store, pts, m, h, [u](double, double) { return u; }, mat_index);
+    const auto v0 = su.has("velocity_m_per_s") ? su.numbers("velocity_m_per_s", 2, any_number()) : std::vector<double>{0, 0};
+    for (std::size_t i = 0; i < pb.store.count; ++i) {
+      pb.store.vx[i] = v0[0];
+      pb.store.vy[i] = v0[1];
+    }
+    pb.params = params;
+  }
+  for (std::size_t i = 0; i < pb.store.count; ++i) pb.store.material[i] = mat_index;
+  if (auto b = node.object_opt("boundaries")) {
+    if (setup_kind_ == "shock_tube" || setup_kind_ == "sedov")
+      b->fail("x", "the " + setup_kind_ + " set-up defines its own boundaries; remove \"boundaries\"");
+    pb.bounds.x = read_axis(*b, "x");
+    pb.bounds.y = read_axis(*b, "y");
+  }
+  if (pb.store.count > 50'000'000) su.fail("kind", "more than 50,000,000 particles");
+
+  scene_.gas = std::move(pb.store);
+  try {
+    solver_ = std::make_unique<GasDynamics>(scene_.gas, eos_, pb.params, pb.bounds);
+    solver_->initialise();
+    if (pb.initial_pressure) {
+      GasStore& s = scene_.gas;
+      for (std::size_t i = 0; i < s.count; ++i)
+        s.u[i] = internal_energy(eos_[s.material[i]], s.rho[i], pb.initial_pressure(s.x[i], s.y[i]));
+      solver_->initialise();
+    }
+  } catch (const std::exception& e) {
+    throw InputError(su.key_path("kind") + ": the initial particle set cannot be set up (" + e.what() +
+                     "); check the extent against the particle spacing and the boundaries");
+  }
+  if (auto bad = solver_->check_health()) throw InputError(su.key_path("kind") + ": " + *bad);
+  initial_ = solver_->totals();
+}
+
+void SphModule::attach(StepGraph& g) {
+  g.add(Stage::kPredict, "sph.predict", {"gas.acceleration", "gas.velocity"},
+        {"gas.position", "gas.velocity", "gas.energy", "gas.external_force"},
+        [this](const StepContext& c) { predict_stage(c.t_s); });
+  g.add(Stage::kGrid, "sph.neighbours", {"gas.position"}, {"gas.neighbours"},
+        [this](const StepContext&) { solver_->update_neighbours(); });
+  g.add(Stage::kForces, "sph.density_and_forces", {"gas.position", "gas.velocity", "gas.energy", "gas.neighbours"},
+        {"gas.density", "gas.acceleration", "gas.energy_rate"},
+        [this](const StepContext&) { solver_->compute_forces(); });
+  g.add(Stage::kIntegrate, "sph.integrate", {"gas.acceleration", "gas.energy_rate", "gas.external_force"},
+        {"gas.velocity", "gas.energy"}, [this](const StepContext&) { integrate_substep(); });
+  g.add(Stage::kDiagnostics, "sph.health", {"gas.density", "gas.energy"}, {},
+        [this](const StepContext&) { check_health(); });
+}
+
+void SphModule::predict_stage(double t_s) {
+  (void)t_s;
+  const double end = solver_->time_s() + dt_s_;
+  int k = 0;
+  for (;;) {
+    const double left = end - solver_->time_s();
+    const double crit = solver_->critical_dt_s();
+    if (left <= crit * (1.0 + 1e-12)) break;
+    // Full substep, the coupling forces of the last engine step held.
+    const double d = left < 2.0 * crit ? 0.5 * left : crit;
+    solver_->predict(d, false);
+    solver_->update_neighbours();
+    solver_->compute_forces();
+    last_dt_ = d;
+    integrate_substep();
+    check_health();
+    ++k;
+    if (k > kMaxSubsteps) {
+      std::ostringstream os;
+      os << "sph: more than " << kMaxSubsteps << " substeps in one step of " << dt_s_
+         << " s (the gas's stable step fell to " << crit << " s)";
+      throw NumericalStop(os.str());
+    }
+  }
+  last_dt_ = end - solver_->time_s();
+  solver_->predict(last_dt_, true);
+  substeps_last_ = k + 1;
+  substeps_max_ = std::max(substeps_max_, substeps_last_);
+  substeps_total_ += substeps_last_;
+}
+
+void SphModule::integrate_substep() {
+  // External work f_ext . v over the substep, trapezoid between the predicted and the final
+  // velocity (second order, like the kick-drift-kick scheme itself).
+  const GasStore& s = scene_.gas;
+  auto power = [&] {
+    return ordered_sum(s.count, [&](std::size_t b, std::size_t e) {
+      double w = 0.0;
+      for (std::size_t i = b; i < e; ++i) w += s.fx_ext[i] * s.vx[i] + s.fy_ext[i] * s.vy[i];
+      return w;
+    });
+  };
+  const double w0 = power();
+  solver_->integrate();
+  external_work_j_ += 0.5 * (w0 + power()) * last_dt_;
+}
+
+void SphModule::check_health() const {
+  if (auto e = solver_->check_health()) throw NumericalStop(*e);
+}
+
+void SphModule::declare_output(ResultFile& out) {
+  for (const auto& [n, u] : std::vector<std::pair<std::string, std::string>>{
+           {"mass_kg", "kg/m"},       {"momentum_x", "kg/s"},     {"momentum_y", "kg/s"},
+           {"kinetic_energy_j", "J/m"}, {"internal_energy_j", "J/m"}, {"total_energy_j", "J/m"},
+           {"external_work_j", "J/m"}, {"energy_error", "1"},      {"max_speed_m_per_s", "m/s"},
+           {"critical_dt_s", "s"},    {"substeps", "1"}})
+    out.add_series_column("sph." + n, u);
+  frames_ = out.add_frame_set("gas", scene_.gas.count);
+  for (const auto& [n, u] : std::vector<std::pair<std::string, std::string>>{
+           {"x_m", "m"}, {"y_m", "m"}, {"vx_m_per_s", "m/s"}, {"vy_m_per_s", "m/s"},
+           {"density_kg_per_m3", "kg/m^3"}, {"pressure_pa", "Pa"}, {"specific_energy_j_per_kg", "J/kg"},
+           {"h_m", "m"}, {"alpha", "1"}, {"mass_kg", "kg/m"}, {"id", "1"}})
+    out.add_frame_field(frames_, n, u);
+  out.set_frame_geometry(frames_, "x_m", "y_m");
+}
+
+void SphModule::sample_series(std::vector<double>& row) {
+  const Totals t = solver_->totals();
+  const double e0 = initial_.energy_j();
+  const double err = (t.energy_j() - e0 - external_work_j_) / (std::abs(e0) > 0 ? std::abs(e0) : 1.0);
+  const GasStore& s = scene_.gas;
+  const double vmax = std::sqrt(ordered_max(s.count, [&](std::size_t b, std::size_t e) {
+    double m = 0.0;
+    for (std::size_t i = b; i < e; ++i) m = std::max(m, s.vx[i] * s.vx[i] + s.vy[i] * s.vy[i]);
+    return m;
+  }));
+  for (double v : {t.mass_kg, t.momentum_x, t.momentum_y, t.kinetic_j, t.internal_j, t.energy_j(),
+                   external_work_j_, err, vmax, solver_->critical_dt_s(), double(substeps_last_)})
+    row.push_back(v);
+}
+
+void SphModule::write_frame(ResultFile& out, double t_s) {
+  const GasStore& s = scene_.gas;
+  const std::size_t n = s.count;
+  buf_.resize(n);
+  for (std::size_t i = 0; i < n; ++i) buf_[i] = static_cast<double>(s.id[i]);
+  auto first = [n](const std::vector<double>& v) { return std::span<const double>(v.data(), n); };
+  out.append_frame(frames_, t_s, {first(s.x), first(s.y), first(s.vx), first(s.vy), first(s.rho), first(s.p),
+                                  first(s.u), first(s.h), first(s.alpha), first(s.m), first(buf_)});
+}
+
+void SphModule::hash_state(StateHasher& h) const {
+  const GasStore& s = scene_.gas;
+  for (const auto* v : {&s.x, &s.y, &s.vx, &s.vy, &s.u, &s.h, &s.rho, &s.alpha})
+    h.add(std::span<const double>(v->data(), s.count));
+}
+
+void SphModule::summarize(nlohmann::json& out) const {
+  const Totals t = solver_->totals();
+  const SolverStats& st = solver_->stats();
+  out["particles"] = scene_.gas.count;
+  out["gas_time_s"] = solver_->time_s();
+  out["substeps"] = substeps_total_;
+  out["max_substeps_per_step"] = substeps_max_;
+  out["neighbour_rebuilds"] = st.rebuilds;
+  out["mean_neighbours"] = st.mean_neighbours;
+  out["h_capped_particle_steps"] = st.h_capped;
+  out["h_not_converged"] = st.h_not_converged;
+  out["wall_reflections"] = st.wall_reflections;
+  out["mass_kg"] = t.mass_kg;
+  out["momentum"] = {t.momentum_x, t.momentum_y};
+  out["total_energy_j"] = t.energy_j();
+  out["external_work_j"] = external_work_j_;
+  const double e0 = initial_.energy_j();
+  out["energy_error"] = (t.energy_j() - e0 - external_work_j_) / (std::abs(e0) > 0 ? std::abs(e0) : 1.0);
+  out["mass_error"] = (t.mass_kg - initial_.mass_kg) / initial_.mass_kg;
+  // Verification set-ups: the error against the exact solution at the final time.
+  const double tt = solver_->time_s();
+  if (setup_kind_ == "shock_tube" && tt > 0) {
+    const exact::RiemannSolution ex(tube_.left, tube_.right, tube_.gamma);
+    const auto e = diag::tube_errors(scene_.gas, ex, tt, tube_.x0, tube_.x0 - 0.4, tube_.x0 + 0.4);
+    out["l1_density_window_kg_per_m3"] = e.l1_rho;
+    out["density_overshoot"] = e.overshoot_rho;
+  } else if (setup_kind_ == "sedov" && tt > 0) {
+    const exact::SedovSolution ex(sedov_.gamma, 2);
+    const auto e = diag::sedov_errors(scene_.gas, ex, tt, sedov_.energy_j, sedov_.rho0,
+                                      2.0 * sedov_.half_width_m / sedov_.n_side);
+    out["l1_density_kg_per_m3"] = e.l1_rho;
+    out["shock_radius_m"] = e.r_shock;
+    out["shock_radius_exact_m"] = e.r_exact;
+  }
+}
+
+nlohmann::json SphModule::describe() const {
+  nlohmann::json j;
+  j["setup"] = setup_kind_;
+  j["particles"] = scene_.gas.count;
+  j["materials"] = material_names_;
+  const SchemeParams& p = solver_->params();
+  j["kernel"] = p.kernel == KernelKind::cubic_spline ? "cubic_spline" : "wendland_c2";
+  j["gradient"] = p.gradient == GradientKind::iad ? "iad" : "kernel";
+  j["h_factor"] = p.eta;
+  j["h_max_m"] = solver_->h_max_m();
+  j["critical_dt_s"] = solver_->critical_dt_s();
+  return j;
+}
+
+std::unique_ptr<Module> make_sph_module(const CaseNode& node, Scene& scene) {
+  return std::make_unique<SphModule>(node, scene);
+}
+
+}  // namespace rb::sph

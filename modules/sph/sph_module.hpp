@@ -1,0 +1,64 @@
+#pragma once
+// The smoothed-particle gas module: the solver of solver.hpp on the scene's gas store. Reads its
+// case block strictly (keys in README.md), sub-cycles inside each engine step with its own
+// adaptive stable step, attaches its stages to the step graph and writes particle frames and
+// per-sample totals of mass, momentum and energy into result.h5.
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "engine/module.hpp"
+#include "modules/sph/cases.hpp"
+#include "modules/sph/solver.hpp"
+
+namespace rb::sph {
+
+class SphModule final : public Module {
+ public:
+  SphModule(const CaseNode& node, Scene& scene);
+
+  std::string_view name() const override { return "sph"; }
+  double critical_dt_s() const override { return solver_->critical_dt_s(); }
+  void set_dt_s(double dt_s) override { dt_s_ = dt_s; }
+  double dt_s() const override { return dt_s_; }
+  void attach(StepGraph& graph) override;
+  void declare_output(ResultFile& out) override;
+  void sample_series(std::vector<double>& row) override;
+  void write_frame(ResultFile& out, double t_s) override;
+  void hash_state(StateHasher& h) const override;
+  void summarize(nlohmann::json& out) const override;
+  double entities() const override { return static_cast<double>(scene_.gas.count); }
+  nlohmann::json describe() const override;
+
+  /// Predict stage: full substeps of the gas's own stable step until the rest of the engine
+  /// step fits in one, then that last substep's kick and drift (the later stages finish it).
+  void predict_stage(double t_s);
+  void check_health() const;
+  void integrate_substep();
+  GasDynamics& solver() { return *solver_; }
+  std::int64_t substeps_total() const { return substeps_total_; }
+
+ private:
+  Scene& scene_;
+  std::vector<Eos> eos_;
+  std::vector<std::string> material_names_;
+  std::unique_ptr<GasDynamics> solver_;
+  double dt_s_ = 0.0;
+  std::int64_t substeps_total_ = 0;
+  int substeps_last_ = 0, substeps_max_ = 0;
+  double external_work_j_ = 0.0;
+  double last_dt_ = 0.0;
+  static constexpr int kMaxSubsteps = 100000;
+  Totals initial_;
+  // For verification set-ups: what to compare with at the end.
+  std::string setup_kind_;
+  cases::TubeSpec tube_;
+  cases::SedovSpec sedov_;
+  cases::ChargeSpec charge_;
+  int frames_ = -1;
+  std::vector<double> buf_;
+};
+
+std::unique_ptr<Module> make_sph_module(const CaseNode& node, Scene& scene);
+
+}  // namespace rb::sph

@@ -1,0 +1,46 @@
+// The gas cases give a bit-identical final state (summary.json state_hash) on 1 and 2 threads
+// and on rerun, through the command line; and the hash sees a change of the physics.
+#include <gtest/gtest.h>
+
+#include "support/cli.hpp"
+
+using namespace rb::test;
+
+namespace {
+
+nlohmann::json run_case(const std::string& case_file, int threads, const std::string& name,
+                        const std::string& extra = "") {
+  const auto dir = scratch(name);
+  const auto r = run_cli("run " + source_path(case_file) + " --out " + dir.string() +
+                         " --threads " + std::to_string(threads) + " --log warn " + extra);
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  const auto s = read_json(dir / "summary.json");
+  EXPECT_EQ(s["status"], "completed");
+  return s;
+}
+
+std::string hash(const nlohmann::json& s) { return s["state_hash"].get<std::string>(); }
+
+}  // namespace
+
+TEST(SphCliDeterminism, SodSameHashOnOneAndTwoThreadsAndRerun) {
+  const std::string c = "configs/sph-sod-small.json", shorter = "--set time.end_s=0.05";
+  const auto h1 = hash(run_case(c, 1, "sph-det-1", shorter));
+  const auto h2 = hash(run_case(c, 2, "sph-det-2", shorter));
+  const auto h2b = hash(run_case(c, 2, "sph-det-2b", shorter));
+  EXPECT_EQ(h1, h2);
+  EXPECT_EQ(h2, h2b);
+  const auto other = hash(run_case(c, 2, "sph-det-other",
+                                   shorter + " --set modules.sph.materials.air.gamma=1.41"));
+  EXPECT_NE(h2, other);
+}
+
+TEST(SphCliDeterminism, PetnSameHashOnOneAndTwoThreads) {
+  const std::string c = "configs/sph-petn-vacuum.json", shorter = "--set time.end_s=0.05e-6";
+  const auto s1 = run_case(c, 1, "sph-petn-1", shorter);
+  const auto s2 = run_case(c, 2, "sph-petn-2", shorter);
+  EXPECT_EQ(hash(s1), hash(s2));
+  // Mass exactly, energy to the integrator's error.
+  EXPECT_EQ(s2["modules"]["sph"]["mass_error"].get<double>(), 0.0);
+  EXPECT_LT(std::abs(s2["modules"]["sph"]["energy_error"].get<double>()), 1e-3);
+}

@@ -1,0 +1,134 @@
+// The cylindrical Sedov-Taylor blast against the similarity solution (exact/sedov.hpp, its
+// constant computed from the similarity ODEs), and the paper's PETN charge expanding into
+// vacuum. Coarse resolutions; the 10,000-particle figures are in bench/RESULTS.md.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <numbers>
+
+#include "modules/sph/cases.hpp"
+#include "modules/sph/diagnostics.hpp"
+#include "modules/sph/exact/sedov.hpp"
+
+namespace rb::sph {
+namespace {
+
+struct BlastRun {
+  diag::SedovErrors err;
+  Totals t0, t1;
+  std::string health;
+};
+
+BlastRun run_sedov(double gamma, int n_side) {
+  SchemeParams p;
+  cases::SedovSpec s;
+  s.gamma = gamma;
+  s.n_side = n_side;
+  cases::Problem pb = cases::sedov(s, p);
+  auto g = cases::make_solver(pb);
+  BlastRun r;
+  r.t0 = g->totals();
+  r.health = cases::run_to(*g, 0.1).error;
+  r.t1 = g->totals();
+  const exact::SedovSolution ex(gamma, 2);
+  r.err = diag::sedov_errors(pb.store, ex, g->time_s(), s.energy_j, s.rho0, 1.0 / n_side);
+  return r;
+}
+
+// E = 1, rho0 = 1, t = 0.1. The shock radius is the outer radius where the binned radial
+// velocity falls to half its exact post-shock value. The SPH shock is about 3 h wide and its
+// profile leans forward, so at a fixed h/R the measured radius is biased outward, by an amount
+// proportional to h (measured: gamma = 1.4: +4.9 % at 50^2, +3.8 % at 70^2, about +2.7 % at
+// 100^2; gamma = 3, whose shell is thicker: +1.7 %, +0.9 %). Checked here: for gamma = 3 the raw
+// radius within 2 % at both resolutions; for gamma = 1.4 the error falls with resolution and
+// the first-order extrapolation R(h -> 0) from the two runs is within 2 %. Also: the density
+// L1 falls with resolution, energy is conserved to the integrator's error (measured 1e-3 for
+// gamma = 1.4, 3e-3 for gamma = 3: the first steps, with a few very hot particles, dominate),
+// momentum to round-off.
+TEST(SphBlast, SedovShockRadiusConvergesToSimilaritySolution) {
+  for (const double gamma : {1.4, 3.0}) {
+    double prev_l1 = 1e9, err[2] = {0, 0};
+    const int ns[2] = {50, 70};
+    for (int k = 0; k < 2; ++k) {
+      const int n = ns[k];
+      const BlastRun r = run_sedov(gamma, n);
+      ASSERT_TRUE(r.health.empty()) << r.health;
+      err[k] = r.err.r_shock_velocity / r.err.r_exact - 1.0;
+      std::printf("Sedov gamma=%.1f n=%d^2: R_v = %.4f vs %.4f (%+.2f %%), R_rho %+.2f %%, L1(rho) "
+                  "area %.4f radial %.4f, peak %.3f (exact %.3f), dE/E %.2e\n",
+                  gamma, n, r.err.r_shock_velocity, r.err.r_exact, 100 * err[k],
+                  100 * (r.err.r_shock / r.err.r_exact - 1), r.err.l1_rho, r.err.l1_rho_radial,
+                  r.err.peak_rho, (gamma + 1) / (gamma - 1), r.t1.energy_j() / r.t0.energy_j() - 1);
+      if (gamma == 3.0) EXPECT_LT(std::abs(err[k]), 0.02) << "n=" << n;
+      EXPECT_LT(r.err.l1_rho, prev_l1);
+      prev_l1 = r.err.l1_rho;
+      EXPECT_LT(std::abs(r.t1.energy_j() / r.t0.energy_j() - 1.0), 5e-3);
+      EXPECT_LT(std::hypot(r.t1.momentum_x, r.t1.momentum_y), 1e-12);
+    }
+    EXPECT_LT(std::abs(err[1]), std::abs(err[0]));
+    // err = a + c h with h proportional to 1/n.
+    const double c = (err[0] - err[1]) / (1.0 / ns[0] - 1.0 / ns[1]);
+    const double a = err[0] - c / ns[0];
+    std::printf("  gamma=%.1f: extrapolated shock radius error %+.2f %%\n", gamma, 100 * a);
+    EXPECT_LT(std::abs(a), 0.02);
+  }
+}
+
+// The paper's charge (Lanari & Fakhimi 2015 Sec. 2.2): 2430 particles, 1.65 mm diameter,
+// rho = 1320 kg/m^3, u = 5.73 MJ/kg, gamma = 3, in vacuum. Checks the starting state
+// (15.1 GPa, 16.2 kJ/m), the expansion front against 2 c0 / (gamma - 1) = c0 (the leading edge
+// of a rarefaction into vacuum keeps this speed also in cylindrical symmetry, where c = 0 at
+// the edge removes the geometric source term of the characteristic equation), and
+// conservation of mass, momentum and energy.
+TEST(SphBlast, PetnChargeExpandsIntoVacuum) {
+  SchemeParams p;
+  cases::ChargeSpec c;
+  cases::Problem pb = cases::charge_in_vacuum(c, p);
+  ASSERT_EQ(pb.store.count, 2430u);
+  auto g = cases::make_solver(pb);
+  const Totals t0 = g->totals();
+  EXPECT_NEAR(t0.internal_j, 16.2e3, 0.05e3);
+  EXPECT_NEAR(t0.mass_kg, 1320.0 * std::numbers::pi * c.radius_m * c.radius_m, 1e-12);
+  // Interior pressure (particles well inside the edge) from the summation density.
+  double pmean = 0.0;
+  int np = 0;
+  for (std::size_t i = 0; i < pb.store.count; ++i)
+    if (std::hypot(pb.store.x[i], pb.store.y[i]) < 0.5 * c.radius_m) {
+      pmean += pb.store.p[i];
+      ++np;
+    }
+  pmean /= np;
+  const double c0 = std::sqrt(3.0 * 2.0 * c.u_j_per_kg);
+  std::printf("PETN: interior pressure %.3f GPa, c0 = %.0f m/s\n", pmean / 1e9, c0);
+  EXPECT_NEAR(pmean, 15.1e9, 0.15e9);
+  // Run until the exact front has moved 1.5 radii.
+  const double t_end = 1.5 * c.radius_m / c0;
+  const cases::RunResult rr = cases::run_to(*g, t_end);
+  ASSERT_TRUE(rr.error.empty()) << rr.error;
+  const Totals t1 = g->totals();
+  double rmax = 0.0, vmax = 0.0;
+  for (std::size_t i = 0; i < pb.store.count; ++i) {
+    const double r = std::hypot(pb.store.x[i], pb.store.y[i]);
+    if (r > rmax) {
+      rmax = r;
+      vmax = (pb.store.x[i] * pb.store.vx[i] + pb.store.y[i] * pb.store.vy[i]) / r;
+    }
+  }
+  const double front = c.radius_m + c0 * t_end;
+  std::printf("PETN after %.3g s (%lld steps): outermost particle at %.4f mm (exact front %.4f mm,"
+              " ratio of distances travelled %.3f), its radial speed %.0f m/s (%.3f c0); dE/E %.2e, "
+              "|p| %.2e kg m/s\n",
+              t_end, static_cast<long long>(rr.steps), rmax * 1e3, front * 1e3,
+              (rmax - c.radius_m) / (front - c.radius_m), vmax, vmax / c0,
+              t1.energy_j() / t0.energy_j() - 1, std::hypot(t1.momentum_x, t1.momentum_y));
+  EXPECT_LT(rmax, front * 1.02);
+  EXPECT_GT((rmax - c.radius_m) / (front - c.radius_m), 0.7);  // measured 0.77
+  EXPECT_EQ(t1.mass_kg, t0.mass_kg);
+  EXPECT_LT(std::abs(t1.energy_j() / t0.energy_j() - 1.0), 1e-3);
+  // Momentum: zero initially; the bound is round-off of sums of m v ~ 1e-2 kg m/s per particle.
+  EXPECT_LT(std::hypot(t1.momentum_x, t1.momentum_y), 1e-9);
+}
+
+}  // namespace
+}  // namespace rb::sph

@@ -1,0 +1,149 @@
+// Shock tubes in a 2D strip against Toro's exact Riemann solver (exact/riemann.hpp). The
+// resolutions are coarse so that the suite stays fast; the resolution study at 720 and 1440
+// particles along the tube is in `bench_sph --table` (bench/RESULTS.md, SPH section).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+
+#include "modules/sph/cases.hpp"
+#include "modules/sph/diagnostics.hpp"
+
+namespace rb::sph {
+namespace {
+
+struct TubeRun {
+  diag::TubeErrors err;
+  Totals t0, t1;
+  std::string health;
+  std::size_t particles;
+};
+
+TubeRun run_tube(const cases::TubeSpec& spec, double t_end, double window = 0.4) {
+  SchemeParams p;
+  cases::Problem pb = cases::shock_tube(spec, p);
+  auto g = cases::make_solver(pb);
+  TubeRun r;
+  r.t0 = g->totals();
+  const cases::RunResult rr = cases::run_to(*g, t_end);
+  r.health = rr.error;
+  r.t1 = g->totals();
+  const exact::RiemannSolution ex(spec.left, spec.right, spec.gamma);
+  r.err = diag::tube_errors(pb.store, ex, g->time_s(), spec.x0, spec.x0 - window, spec.x0 + window);
+  r.particles = pb.store.count;
+  return r;
+}
+
+// Sod (gamma = 1.4; rho, p = 1, 1 | 0.125, 0.1; t = 0.2), L1 of density over -0.4 <= x <= 0.4
+// at 90, 180, 360 particles along the tube. Bounds: the measured values (0.0104, 0.0062, 0.0034
+// here; 0.0019 at 720 and 0.0013 at 1440 in the bench) with a 15 % margin, a convergence
+// order of at least 0.6 between each two, and the 5 % bound on post-shock overshoot of
+// the density.
+TEST(SphTubes, SodConvergesInL1) {
+  const int res[] = {90, 180, 360};
+  const double bound[] = {0.0120, 0.0072, 0.0040};
+  double prev = 0.0;
+  for (int k = 0; k < 3; ++k) {
+    cases::TubeSpec s;
+    s.n_along = res[k];
+    const TubeRun r = run_tube(s, 0.2);
+    ASSERT_TRUE(r.health.empty()) << r.health;
+    std::printf("Sod N=%d (%zu particles): L1(rho) = %.5f, overshoot rho %.4f u %.4f p %.4f\n",
+                res[k], r.particles, r.err.l1_rho, r.err.overshoot_rho, r.err.overshoot_u,
+                r.err.overshoot_p);
+    EXPECT_LT(r.err.l1_rho, bound[k]);
+    EXPECT_LT(r.err.overshoot_rho, 0.05);
+    if (k > 0) {
+      const double order = std::log2(prev / r.err.l1_rho);
+      std::printf("  order %.2f\n", order);
+      EXPECT_GT(order, 0.6);
+    }
+    prev = r.err.l1_rho;
+    // Mass exactly; energy to the integrator's O(dt^2) error (no wave reaches the walls).
+    EXPECT_EQ(r.t1.mass_kg, r.t0.mass_kg);
+    EXPECT_LT(std::abs(r.t1.energy_j() / r.t0.energy_j() - 1.0), 2e-5);
+  }
+}
+
+// Toro's test 3 (rho = 1 | 1, p = 1000 | 0.01, t = 0.012): pressure ratio 1e5, a Mach ~ 200
+// shock. Must stay positive and finite; the L1 error is reported and bounded by the measured
+// value with a margin.
+TEST(SphTubes, StrongShockStaysPositive) {
+  cases::TubeSpec s;
+  s.left = {1.0, 0.0, 1000.0};
+  s.right = {1.0, 0.0, 0.01};
+  s.n_along = 240;
+  const TubeRun r = run_tube(s, 0.012, 0.4);
+  ASSERT_TRUE(r.health.empty()) << r.health;
+  std::printf("strong shock N=240: L1(rho) = %.4f (density range of the exact solution 1..6), "
+              "min rho %.4g, min u %.4g\n", r.err.l1_rho, r.err.min_rho, r.err.min_u_internal);
+  EXPECT_GT(r.err.min_rho, 0.0);
+  EXPECT_GT(r.err.min_u_internal, 0.0);
+  EXPECT_LT(r.err.l1_rho, 0.25);
+  EXPECT_LT(std::abs(r.t1.energy_j() / r.t0.energy_j() - 1.0), 1e-3);
+}
+
+// Toro's test 2 (rho = 1, p = 0.4, u = -2 | +2, t = 0.15): two rarefactions leaving a near
+// vacuum (p* = 0.00189). Density and energy must stay positive; the L1 error is reported.
+TEST(SphTubes, DoubleRarefactionNearVacuumStaysPositive) {
+  cases::TubeSpec s;
+  s.left = {1.0, -2.0, 0.4};
+  s.right = {1.0, 2.0, 0.4};
+  s.n_along = 240;
+  const TubeRun r = run_tube(s, 0.15, 0.3);
+  ASSERT_TRUE(r.health.empty()) << r.health;
+  std::printf("double rarefaction N=240: L1(rho) = %.4f, min rho %.4g, min u %.4g\n",
+              r.err.l1_rho, r.err.min_rho, r.err.min_u_internal);
+  EXPECT_GT(r.err.min_rho, 0.0);
+  EXPECT_GT(r.err.min_u_internal, 0.0);
+  EXPECT_LT(r.err.l1_rho, 0.08);
+}
+
+// Planar expansion into vacuum (rho = 1, p = 1, gamma = 1.4 | vacuum, t = 0.15), with the
+// grad-h kernel gradient (the IAD force is not stable at a free surface into vacuum, see
+// modules/sph/README.md). The exact rarefaction ends at the front x = 2 c0 t / (gamma - 1),
+// where the density vanishes as (x_front - x)^5, so the leading particles carry almost no mass
+// and SPH cannot place them there: checked are the positions where the density falls to 10 %
+// and to 1 % of rho0 (within 5 % and 20 % of the distance from the rarefaction head; measured
+// -3.7 % and -14 %: in a thin periodic strip the leading rows keep the smoothing length their
+// own periodic images give them and detach from the gas behind), and that no particle outruns
+// the front speed.
+TEST(SphTubes, VacuumExpansionAgainstExactFan) {
+  cases::TubeSpec s;
+  s.left = {1.0, 0.0, 1.0};
+  s.right = {0.0, 0.0, 0.0};
+  s.n_along = 240;
+  SchemeParams p;
+  p.gradient = GradientKind::kernel;
+  cases::Problem pb = cases::shock_tube(s, p);
+  auto g = cases::make_solver(pb);
+  const double t = 0.15;
+  const cases::RunResult rr = cases::run_to(*g, t);
+  ASSERT_TRUE(rr.error.empty()) << rr.error;
+  const exact::RiemannSolution ex(s.left, s.right, 1.4);
+  double vmax = 0.0;
+  for (std::size_t i = 0; i < pb.store.count; ++i) vmax = std::max(vmax, pb.store.vx[i]);
+  const double escape = 2.0 * std::sqrt(1.4) / 0.4;
+  // Outermost position where the density is still above a level (SPH particles) and where the
+  // exact density equals it.
+  for (const double level : {0.1, 0.01}) {
+    double x_sph = -1e9;
+    for (std::size_t i = 0; i < pb.store.count; ++i)
+      if (pb.store.rho[i] >= level) x_sph = std::max(x_sph, pb.store.x[i]);
+    double lo = 0.0, hi = escape * t;
+    for (int it = 0; it < 100; ++it) {
+      const double mid = 0.5 * (lo + hi);
+      (ex.sample(mid / t).rho > level ? lo : hi) = mid;
+    }
+    const double x_ex = 0.5 * (lo + hi), head = std::sqrt(1.4) * t;
+    std::printf("vacuum fan: rho = %.2f rho0 at x = %.4f (exact %.4f, relative to the distance "
+                "from the rarefaction head %+.2f %%)\n", level, x_sph, x_ex,
+                100 * (x_sph - x_ex) / (x_ex + head));
+    EXPECT_NEAR(x_sph, x_ex, (level > 0.05 ? 0.05 : 0.20) * (x_ex + head)) << "level " << level;
+  }
+  std::printf("vacuum fan: fastest particle %.3f, front speed %.3f\n", vmax, escape);
+  EXPECT_LT(vmax, 1.02 * escape);
+}
+
+}  // namespace
+}  // namespace rb::sph
