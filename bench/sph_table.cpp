@@ -2,11 +2,13 @@
 // Sod in a 2D strip (720 and 1440 particles along the tube and coarser), the cylindrical Sedov
 // blast (gamma = 1.4, E = 1, rho0 = 1, t = 0.1) at up to 10,000 particles, each on 1 and 2
 // threads. The two thread counts must give the same state hash (printed); the time per
-// particle-step is the stepping wall time over (gas particles x steps).
+// particle-step is the stepping wall time over (gas particles x steps), and beside it the
+// process CPU time (all threads) over the same, which a loaded machine inflates less.
 #include <tbb/global_control.h>
 
 #include <cstdio>
 #include <cstring>
+#include <ctime>
 #include <memory>
 #include <string>
 #include <vector>
@@ -26,7 +28,8 @@ struct Row {
   std::size_t particles;
   int threads;
   std::int64_t steps;
-  double wall_s, ns_per_particle_step, l1, l1_particle, extra1, extra2, neighbours;
+  double wall_s, ns_per_particle_step, cpu_ns_per_particle_step, l1, l1_particle, extra1, extra2,
+      neighbours;
   std::uint64_t hash;
 };
 
@@ -37,11 +40,14 @@ Row run_sod(int n_along, int threads) {
   t.n_along = n_along;
   cases::Problem pb = cases::shock_tube(t, p);
   auto g = cases::make_solver(pb);
+  const std::clock_t c0 = std::clock();
   const cases::RunResult rr = cases::run_to(*g, 0.2);
+  const double cpu = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
   const exact::RiemannSolution ex(t.left, t.right, t.gamma);
   const diag::TubeErrors e = diag::tube_errors(pb.store, ex, g->time_s(), 0.0, -0.4, 0.4);
   return {"sod", n_along, pb.store.count, threads, rr.steps, rr.wall_s,
-          1e9 * rr.wall_s / (static_cast<double>(rr.steps) * pb.store.count), e.l1_rho,
+          1e9 * rr.wall_s / (static_cast<double>(rr.steps) * pb.store.count),
+          1e9 * cpu / (static_cast<double>(rr.steps) * pb.store.count), e.l1_rho,
           e.l1_rho_particle, e.overshoot_rho, e.overshoot_u, g->stats().mean_neighbours,
           diag::state_hash(pb.store)};
 }
@@ -54,12 +60,15 @@ Row run_sedov(int n_side, int threads, double gamma) {
   s.gamma = gamma;
   cases::Problem pb = cases::sedov(s, p);
   auto g = cases::make_solver(pb);
+  const std::clock_t c0 = std::clock();
   const cases::RunResult rr = cases::run_to(*g, 0.1);
+  const double cpu = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
   const exact::SedovSolution ex(gamma, 2);
   const double bin = 2.0 * s.half_width_m / n_side;
   const diag::SedovErrors e = diag::sedov_errors(pb.store, ex, g->time_s(), s.energy_j, s.rho0, bin);
   return {gamma == 1.4 ? "sedov" : "sedov_g3", n_side, pb.store.count, threads, rr.steps, rr.wall_s,
-          1e9 * rr.wall_s / (static_cast<double>(rr.steps) * pb.store.count), e.l1_rho,
+          1e9 * rr.wall_s / (static_cast<double>(rr.steps) * pb.store.count),
+          1e9 * cpu / (static_cast<double>(rr.steps) * pb.store.count), e.l1_rho,
           e.l1_rho_radial, e.peak_rho, e.r_shock / e.r_exact - 1.0, g->stats().mean_neighbours,
           diag::state_hash(pb.store)};
 }
@@ -76,14 +85,16 @@ int sph_table_main(int argc, char** argv) {
   }
   std::vector<Row> rows;
   const std::vector<int> sod_n = quick ? std::vector<int>{180, 360} : std::vector<int>{180, 360, 720, 1440};
-  const std::vector<int> sedov_n = quick ? std::vector<int>{50} : std::vector<int>{50, 71, 100};
-  std::printf("%-9s %6s %9s %3s %6s %9s %10s %9s %9s %9s %9s %5s %s\n", "case", "res", "particles",
-              "thr", "steps", "wall_s", "ns/p-step", "L1rho", "L1alt", "x1", "x2", "nbrs", "hash");
+  const std::vector<int> sedov_n = quick ? std::vector<int>{50} : std::vector<int>{50, 71, 93};
+  std::printf("%-9s %6s %9s %3s %6s %9s %10s %10s %9s %9s %9s %9s %5s %s\n", "case", "res",
+              "particles", "thr", "steps", "wall_s", "ns/p-step", "cpu-ns/p-s", "L1rho", "L1alt",
+              "x1", "x2", "nbrs", "hash");
   auto emit = [&](const Row& r) {
     rows.push_back(r);
-    std::printf("%-9s %6d %9zu %3d %6lld %9.3f %10.1f %9.5f %9.5f %9.4f %9.4f %5.1f %016llx\n",
+    std::printf("%-9s %6d %9zu %3d %6lld %9.3f %10.1f %10.1f %9.5f %9.5f %9.4f %9.4f %5.1f %016llx\n",
                 r.name.c_str(), r.resolution, r.particles, r.threads,
-                static_cast<long long>(r.steps), r.wall_s, r.ns_per_particle_step, r.l1,
+                static_cast<long long>(r.steps), r.wall_s, r.ns_per_particle_step,
+                r.cpu_ns_per_particle_step, r.l1,
                 r.l1_particle, r.extra1, r.extra2, r.neighbours,
                 static_cast<unsigned long long>(r.hash));
     std::fflush(stdout);
@@ -94,17 +105,18 @@ int sph_table_main(int argc, char** argv) {
   if (only.empty() || only == "sedov")
     for (int n : sedov_n)
       for (int t : {1, 2}) emit(run_sedov(n, t, 1.4));
-  if (!quick && (only.empty() || only == "sedov")) emit(run_sedov(100, 2, 3.0));
+  if (!quick && (only.empty() || only == "sedov")) emit(run_sedov(93, 2, 3.0));
   std::printf("columns: sod: L1alt = particle-mean L1, x1 = density overshoot, x2 = velocity "
               "overshoot (relative, post-shock); sedov: L1alt = radial-profile L1, x1 = peak "
               "density of the binned profile, x2 = R_shock / R_exact - 1\n");
   if (FILE* f = std::fopen(csv.c_str(), "w")) {
-    std::fprintf(f, "case,resolution,particles,threads,steps,wall_s,ns_per_particle_step,l1_rho,"
-                    "l1_alt,x1,x2,neighbours\n");
+    std::fprintf(f, "case,resolution,particles,threads,steps,wall_s,ns_per_particle_step,"
+                    "cpu_ns_per_particle_step,l1_rho,l1_alt,x1,x2,neighbours\n");
     for (const Row& r : rows)
-      std::fprintf(f, "%s,%d,%zu,%d,%lld,%.6f,%.3f,%.6g,%.6g,%.6g,%.6g,%.2f\n", r.name.c_str(),
+      std::fprintf(f, "%s,%d,%zu,%d,%lld,%.6f,%.3f,%.3f,%.6g,%.6g,%.6g,%.6g,%.2f\n", r.name.c_str(),
                    r.resolution, r.particles, r.threads, static_cast<long long>(r.steps), r.wall_s,
-                   r.ns_per_particle_step, r.l1, r.l1_particle, r.extra1, r.extra2, r.neighbours);
+                   r.ns_per_particle_step, r.cpu_ns_per_particle_step, r.l1, r.l1_particle,
+                   r.extra1, r.extra2, r.neighbours);
     std::fclose(f);
     std::printf("wrote %s\n", csv.c_str());
   }

@@ -3,8 +3,6 @@
 #include <algorithm>
 #include <array>
 #include <chrono>
-#include <cstdio>
-#include <cstdlib>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -308,11 +306,8 @@ void GasDynamics::rebuild() {
   };
   pa_.clear();
   pb_.clear();
-  const double tfp = now_s();
-  std::size_t ncand = 0;
   auto keep = [&](const rb::PairList& pl, const std::vector<std::uint32_t>& ma,
                   const std::vector<std::uint32_t>& mb) {
-    ncand += pl.size();
     for (std::size_t t = 0; t < pl.size(); ++t) {
       const std::uint32_t i = ma[pl.i[t]], j = mb[pl.j[t]];
       const std::uint32_t a = std::min(i, j), b = std::max(i, j);
@@ -336,9 +331,6 @@ void GasDynamics::rebuild() {
                                 shifted(d, cmin[c]), pad_),
            members[c], members[d]);
     }
-  if (std::getenv("SPH_DEBUG"))
-    std::fprintf(stderr, "grid+keep: %zu points, %zu candidates, %zu kept, %.4f s\n", nt, ncand,
-                 pa_.size(), now_s() - tfp);
   // Incidence lists of real particles, each in increasing pair order (fixed gather order).
   inc_offset_.assign(n + 1, 0);
   for (std::size_t p = 0; p < pa_.size(); ++p) {
@@ -365,9 +357,6 @@ void GasDynamics::rebuild() {
   y_build_.assign(s_.y.begin(), s_.y.begin() + static_cast<std::ptrdiff_t>(n));
   reach_build_.assign(reach.begin(), reach.begin() + static_cast<std::ptrdiff_t>(n));
   pair_out_.resize(pa_.size());
-  if (std::getenv("SPH_DEBUG"))
-    std::fprintf(stderr, "compacted pairs=%zu (%.1f per real particle), images=%zu\n", pa_.size(),
-                 2.0 * static_cast<double>(pa_.size()) / static_cast<double>(n), images_.size());
   vsig_.resize(n);
   nnb_.resize(n);
   lists_valid_ = true;

@@ -96,7 +96,7 @@ struct SolverStats {
   std::int64_t wall_reflections = 0; ///< particles that crossed a wall and were reflected
   double mean_neighbours = 0.0;      ///< mean count within 2 h_i at the last step
   // Wall time per phase, s (steady clock), for the benchmarks' breakdown.
-  double time_rebuild_s = 0.0, time_density_s = 0.0, time_force_s = 0.0, time_other_s = 0.0;
+  double time_rebuild_s = 0.0, time_density_s = 0.0, time_force_s = 0.0;
 };
 
 class GasDynamics {
