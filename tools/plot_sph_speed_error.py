@@ -25,7 +25,7 @@ def main():
         one = sorted((r for r in sel if r["threads"] == "1"), key=lambda r: int(r["particles"]))
         n = [int(r["particles"]) for r in one]
         l1 = [float(r["l1_rho"]) for r in one]
-        ax.loglog(n, l1, "o-", color="C0", label="L1(rho), this code")
+        ax.loglog(n, l1, "o-", color="C0", label="L1(rho), window (volume-weighted)")
         if case == "sedov":
             ax.loglog(n, [float(r["l1_alt"]) for r in one], "s--", color="C0", alpha=0.6,
                       label="L1(rho), radial profile")
@@ -44,7 +44,9 @@ def main():
             ax2.loglog([int(r["particles"]) for r in t],
                        [float(r["ns_per_particle_step"]) for r in t], mk + ":", color="C3",
                        label=f"ns / particle-step, {th} thread(s)")
-        ax2.axhline(150, color="C3", lw=0.8, alpha=0.5)
+        ax2.axhline(150, color="C3", lw=0.8, alpha=0.5, ls="--")
+        ax2.text(ax.get_xlim()[0], 160, " 150 ns goal (2 threads)", color="C3", fontsize=7)
+        ax2.set_ylim(100, 1e4)
         ax2.set_ylabel("wall time per particle-step, ns", color="C3")
         h1, l1_ = ax.get_legend_handles_labels()
         h2, l2 = ax2.get_legend_handles_labels()
