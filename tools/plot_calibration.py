@@ -47,6 +47,7 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawTextHelpFormatter)
     ap.add_argument("runs", nargs="+")
     ap.add_argument("--png", help="output file (default: RUN/calibration.png of the first run)")
+    ap.add_argument("--dpi", type=int, default=110)
     args = ap.parse_args()
     data = [load(r) for r in args.runs]
     kind = data[0][1]["kind"]
@@ -104,7 +105,7 @@ def main():
     a.legend(fontsize=7, loc="upper right")
     fig.tight_layout()
     out = args.png or os.path.join(args.runs[0], "calibration.png")
-    fig.savefig(out, dpi=110)
+    fig.savefig(out, dpi=args.dpi)
     print(out)
 
 
