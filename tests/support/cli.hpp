@@ -2,10 +2,13 @@
 // Runs the rockblast command line from a test and captures what it printed.
 #include <array>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <vector>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <nlohmann/json.hpp>
 
@@ -33,11 +36,26 @@ inline std::string source_path(const std::string& rel) {
   return std::string(ROCKBLAST_SOURCE_DIR) + "/" + rel;
 }
 
-/// A fresh scratch folder under the system temp folder.
+/// Removes this process's scratch folders at exit, unless ROCKBLAST_KEEP_TEST_OUTPUT is set.
+struct ScratchCleanup {
+  std::vector<std::filesystem::path> dirs;
+  ~ScratchCleanup() {
+    if (std::getenv("ROCKBLAST_KEEP_TEST_OUTPUT")) return;
+    std::error_code ec;
+    for (const auto& d : dirs) std::filesystem::remove_all(d, ec);
+  }
+};
+inline ScratchCleanup g_scratch_cleanup;
+
+/// A fresh scratch folder under the system temp folder. The process id is part of its name:
+/// test executables of several builds (worktrees) may run at the same time on one machine,
+/// and a shared name let one delete the other's output mid-run.
 inline std::filesystem::path scratch(const std::string& name) {
-  auto p = std::filesystem::temp_directory_path() / ("rockblast-test-" + name);
+  auto p = std::filesystem::temp_directory_path() /
+           ("rockblast-test-" + name + "-" + std::to_string(::getpid()));
   std::filesystem::remove_all(p);
   std::filesystem::create_directories(p);
+  g_scratch_cleanup.dirs.push_back(p);
   return p;
 }
 
