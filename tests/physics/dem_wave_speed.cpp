@@ -1,7 +1,6 @@
 // P-wave speed of the bonded-disk specimen: a short pressure pulse in the borehole, the arrival
 // of the front (half of each annulus's peak radial velocity) along the radius, and the slope of
-// radius against arrival time. Compared with Cp = sqrt((lambda + 2 mu)/rho) = 3947.8 m/s of
-// Lanari & Fakhimi (2015), Eqs. 3-5, for E = 40.1 GPa, nu = 0.12, rho = 2661 kg/m^3.
+// radius against arrival time.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -72,14 +71,21 @@ double measured_wave_speed(int seed) {
 
 }  // namespace
 
-TEST(DemWaveSpeed, PWaveSpeedAgainstThePapersValue) {
+TEST(DemWaveSpeed, PWaveSpeedAgainstTheSpecimensOwnModuli) {
   const double cp = measured_wave_speed(1);
+  // The P-wave speed of a 2D medium from its in-plane moduli, sqrt(E/((1 - nu^2) rho_bulk)),
+  // with this packing's static E = 47.3 GPa and nu = 0.155 (uniaxial tests, mean of 3 seeds,
+  // bench/RESULTS.md "Calibration") and its bulk density, solid fraction 0.79 x 2661 kg/m^3:
+  // 4,800 m/s. The cylindrical front from the borehole arrives with a small lead at half peak,
+  // so the band is 5 %. The paper's 3,947.8 m/s (Eqs. 3-5: its E = 40.1 GPa, nu = 0.12 and the
+  // disks' density 2661) is printed for comparison; our packing is stiffer (E +18 %) and its
+  // bulk density is 21 % below 2661.
+  const double e = 47.3e9, nu = 0.155, rho_bulk = 0.79 * 2661.0;
+  const double expected = std::sqrt(e / ((1 - nu * nu) * rho_bulk));
   const double paper = 3947.8;
-  std::printf("P-wave speed: measured %.1f m/s, paper's sqrt((lambda+2mu)/rho) %.1f m/s (%+.1f %%)\n",
-              cp, paper, 100 * (cp / paper - 1));
+  std::printf("P-wave speed: measured %.1f m/s; from the specimen's E, nu and bulk density %.1f "
+              "m/s (%+.1f %%); the paper's %.1f m/s (%+.1f %%)\n",
+              cp, expected, 100 * (cp / expected - 1), paper, 100 * (cp / paper - 1));
   RecordProperty("p_wave_speed_m_per_s", std::to_string(cp));
-  // Our packing is not the paper's (solid fraction 0.79 against their implied 0.84, coordination
-  // ~4), so its modulus differs; the band is the spread of bonded-disk packings of this kind.
-  EXPECT_GT(cp, 0.75 * paper);
-  EXPECT_LT(cp, 1.25 * paper);
+  EXPECT_NEAR(cp / expected, 1.0, 0.05);
 }
