@@ -10,11 +10,7 @@ namespace {
 
 std::string hash_of(const std::string& case_file, int threads, const std::string& name,
                     const std::string& extra = "") {
-  const auto dir = scratch(name);
-  const auto r = run_cli("run " + source_path(case_file) + " --out " + dir.string() +
-                         " --threads " + std::to_string(threads) + " --log warn " + extra);
-  EXPECT_EQ(r.exit_code, 0) << r.output;
-  const auto s = read_json(dir / "summary.json");
+  const auto s = run_case(case_file, threads, name, extra);
   EXPECT_EQ(s["status"], "completed");
   EXPECT_GT(s["modules"]["dem"]["tensile_cracks"].get<int>(), 0) << "the case must crack";
   return s["state_hash"].get<std::string>();

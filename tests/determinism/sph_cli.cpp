@@ -8,18 +8,11 @@ using namespace rb::test;
 
 namespace {
 
-nlohmann::json run_case(const std::string& case_file, int threads, const std::string& name,
-                        const std::string& extra = "") {
-  const auto dir = scratch(name);
-  const auto r = run_cli("run " + source_path(case_file) + " --out " + dir.string() +
-                         " --threads " + std::to_string(threads) + " --log warn " + extra);
-  EXPECT_EQ(r.exit_code, 0) << r.output;
-  const auto s = read_json(dir / "summary.json");
-  EXPECT_EQ(s["status"], "completed");
-  return s;
-}
 
-std::string hash(const nlohmann::json& s) { return s["state_hash"].get<std::string>(); }
+std::string hash(const nlohmann::json& s) {
+  EXPECT_EQ(s["status"], "completed");
+  return s["state_hash"].get<std::string>();
+}
 
 }  // namespace
 

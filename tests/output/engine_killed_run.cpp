@@ -5,29 +5,13 @@
 #include <hdf5.h>
 
 #include "support/cli.hpp"
+#include "support/h5.hpp"
 
 using namespace rb::test;
 
 namespace {
 
-hsize_t rows(hid_t file, const char* path) {
-  hid_t d = H5Dopen2(file, path, H5P_DEFAULT);
-  if (d < 0) return 0;
-  hid_t s = H5Dget_space(d);
-  hsize_t dims[2] = {0, 0};
-  H5Sget_simple_extent_dims(s, dims, nullptr);
-  H5Sclose(s);
-  H5Dclose(d);
-  return dims[0];
-}
 
-std::vector<double> read_all(hid_t file, const char* path) {
-  std::vector<double> v(rows(file, path));
-  hid_t d = H5Dopen2(file, path, H5P_DEFAULT);
-  if (!v.empty()) H5Dread(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data());
-  H5Dclose(d);
-  return v;
-}
 
 }  // namespace
 

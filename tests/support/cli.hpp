@@ -68,4 +68,15 @@ inline nlohmann::json read_json(const std::filesystem::path& p) {
   return nlohmann::json::parse(in);
 }
 
+/// Runs a case through the CLI into a fresh scratch folder and returns its summary.json,
+/// checking the run completed.
+inline nlohmann::json run_case(const std::string& case_file, int threads, const std::string& name,
+                               const std::string& extra = "") {
+  const auto dir = scratch(name);
+  const auto r = run_cli("run " + source_path(case_file) + " --out " + dir.string() +
+                         " --threads " + std::to_string(threads) + " --log warn " + extra);
+  if (r.exit_code != 0) return {{"status", "exit " + std::to_string(r.exit_code) + ": " + r.output}};
+  return read_json(dir / "summary.json");
+}
+
 }  // namespace rb::test
