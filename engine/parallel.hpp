@@ -31,11 +31,15 @@ void parallel_for(std::size_t n, Body&& body, std::size_t grain = 1024) {
 }
 
 /// Sum of chunk(begin, end) over fixed chunks of kReduceChunk items, combined in order.
+/// chunk(begin, end) for each fixed chunk of kReduceChunk items, in chunk order.
 template <class Chunk>
-double ordered_sum(std::size_t n, Chunk&& chunk) {
+std::vector<double> chunk_results(std::size_t n, Chunk&& chunk) {
   const std::size_t chunks = (n + kReduceChunk - 1) / kReduceChunk;
-  if (chunks <= 1) return n == 0 ? 0.0 : chunk(std::size_t{0}, n);
   std::vector<double> part(chunks);
+  if (chunks == 1) {
+    part[0] = chunk(std::size_t{0}, n);
+    return part;
+  }
   parallel_for(
       chunks,
       [&](std::size_t b, std::size_t e) {
@@ -43,8 +47,15 @@ double ordered_sum(std::size_t n, Chunk&& chunk) {
           part[c] = chunk(c * kReduceChunk, std::min(n, (c + 1) * kReduceChunk));
       },
       1);
+  return part;
+}
+
+template <class Chunk>
+double ordered_sum(std::size_t n, Chunk&& chunk) {
+  if (n == 0) return 0.0;
+  if (n <= kReduceChunk) return chunk(std::size_t{0}, n);
   double s = 0.0;
-  for (double p : part) s += p;
+  for (double p : chunk_results(n, chunk)) s += p;
   return s;
 }
 
@@ -52,17 +63,9 @@ double ordered_sum(std::size_t n, Chunk&& chunk) {
 /// structure keeps one idiom for all reductions). Returns `empty` for n == 0.
 template <class Chunk>
 double ordered_max(std::size_t n, Chunk&& chunk, double empty = 0.0) {
-  const std::size_t chunks = (n + kReduceChunk - 1) / kReduceChunk;
   if (n == 0) return empty;
-  if (chunks == 1) return chunk(std::size_t{0}, n);
-  std::vector<double> part(chunks);
-  parallel_for(
-      chunks,
-      [&](std::size_t b, std::size_t e) {
-        for (std::size_t c = b; c < e; ++c)
-          part[c] = chunk(c * kReduceChunk, std::min(n, (c + 1) * kReduceChunk));
-      },
-      1);
+  if (n <= kReduceChunk) return chunk(std::size_t{0}, n);
+  const auto part = chunk_results(n, chunk);
   return *std::max_element(part.begin(), part.end());
 }
 

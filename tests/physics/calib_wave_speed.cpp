@@ -23,6 +23,7 @@
 #include <numbers>
 #include <vector>
 
+#include "support/fit.hpp"
 #include "support/cli.hpp"
 #include "support/sim.hpp"
 
@@ -94,18 +95,7 @@ Wave measured_wave(int seed, double level = 0.5) {
         break;
       }
   EXPECT_EQ(hs.size(), static_cast<std::size_t>(bins)) << "the front must reach every height";
-  const double n = static_cast<double>(hs.size());
-  double mh = 0, mt = 0;
-  for (std::size_t k = 0; k < hs.size(); ++k) {
-    mh += hs[k] / n;
-    mt += ts[k] / n;
-  }
-  double num = 0, den = 0;
-  for (std::size_t k = 0; k < hs.size(); ++k) {
-    num += (ts[k] - mt) * (hs[k] - mh);
-    den += (ts[k] - mt) * (ts[k] - mt);
-  }
-  w.speed_m_per_s = num / den;
+  w.speed_m_per_s = rb::test::least_squares_slope(ts, hs);
   return w;
 }
 

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <vector>
 
+#include "support/fit.hpp"
 #include "support/sim.hpp"
 
 using namespace rb;
@@ -54,19 +55,7 @@ double measured_wave_speed(int seed) {
         break;
       }
   }
-  // Least-squares slope dr/dt.
-  const double n = static_cast<double>(rs.size());
-  double mr = 0, mt = 0;
-  for (std::size_t k = 0; k < rs.size(); ++k) {
-    mr += rs[k] / n;
-    mt += ts[k] / n;
-  }
-  double num = 0, den = 0;
-  for (std::size_t k = 0; k < rs.size(); ++k) {
-    num += (ts[k] - mt) * (rs[k] - mr);
-    den += (ts[k] - mt) * (ts[k] - mt);
-  }
-  return num / den;
+  return rb::test::least_squares_slope(ts, rs);  // dr/dt
 }
 
 }  // namespace
