@@ -19,16 +19,12 @@ using namespace rb;
 
 namespace {
 
-nlohmann::json intact_case(int steps_hint = 2000) {
-  (void)steps_hint;
+nlohmann::json intact_case() {
   nlohmann::json dem = {
       {"specimen", rb::test::disc_specimen(0.144, 0.00525)},
       {"density_kg_per_m3", 2661},
       {"contact", rb::test::rock_contact(100.0)},
-      {"loading",
-       {{"initial_velocity",
-         {{{"region", {{"shape", "annulus"}, {"center_m", {0, 0}}, {"outer_radius_m", 0.005}}},
-           {"radial_velocity_m_per_s", 1.0}}}}}}};
+      {"loading", rb::test::centre_kick(0.005, 1.0)}};
   return rb::test::dem_case(dem, 1.0);
 }
 

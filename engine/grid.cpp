@@ -161,23 +161,6 @@ PairList find_cross_pairs(std::span<const double> xa, std::span<const double> ya
   });
 }
 
-Csr incidence(const PairList& pairs, std::size_t n) {
-  Csr csr;
-  csr.offset.assign(n + 1, 0);
-  for (std::size_t k = 0; k < pairs.size(); ++k) {
-    ++csr.offset[pairs.i[k] + 1];
-    ++csr.offset[pairs.j[k] + 1];
-  }
-  for (std::size_t e = 1; e <= n; ++e) csr.offset[e] += csr.offset[e - 1];
-  csr.item.resize(csr.offset[n]);
-  std::vector<std::uint32_t> fill(csr.offset.begin(), csr.offset.end() - 1);
-  for (std::size_t k = 0; k < pairs.size(); ++k) {
-    csr.item[fill[pairs.i[k]]++] = static_cast<std::uint32_t>(k);
-    csr.item[fill[pairs.j[k]]++] = static_cast<std::uint32_t>(k);
-  }
-  return csr;
-}
-
 Csr rows_of(std::span<const std::uint32_t> keys, std::size_t n) {
   Csr csr;
   csr.offset.assign(n + 1, 0);

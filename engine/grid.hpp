@@ -33,11 +33,8 @@ PairList find_cross_pairs(std::span<const double> xa, std::span<const double> ya
                           std::span<const double> reach_a, std::span<const double> xb,
                           std::span<const double> yb, std::span<const double> reach_b, double pad);
 
-/// For each of n entities, the indices k of the pairs it belongs to (as i or j), increasing:
-/// the fixed order in which per-pair forces are gathered.
-Csr incidence(const PairList& pairs, std::size_t n);
-
-/// For each of n entities e, the indices k with keys[k] == e, increasing (a counting sort).
+/// For each of n entities e, the indices k with keys[k] == e, increasing (a counting sort): with
+/// keys = the pairs' j, the fixed order in which a gather visits an entity's pairs.
 Csr rows_of(std::span<const std::uint32_t> keys, std::size_t n);
 
 /// A permutation new_to_old ordering points along a Morton (Z-order) curve of cells of the

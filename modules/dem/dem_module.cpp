@@ -830,11 +830,8 @@ void DemModule::declare_output(ResultFile& out) {
                                                                              {"broken_bonds", "1"}})
     out.add_frame_field(frame_set_, n, u);
   out.set_frame_geometry(frame_set_, "x_m", "y_m");
-  std::vector<double> ids(disks_.size()), r(disks_.size());
-  for (std::size_t d = 0; d < disks_.size(); ++d) {
-    ids[disks_.id[d]] = disks_.id[d];
-    r[disks_.id[d]] = disks_.radius_m[d];
-  }
+  std::vector<double> r(disks_.size());
+  for (std::size_t d = 0; d < disks_.size(); ++d) r[disks_.id[d]] = disks_.radius_m[d];
   out.write_static("disk_radius_m", r, "m");
   walls_.declare_output(out);
   if (lab_) lab_->declare_output(out);

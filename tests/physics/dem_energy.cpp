@@ -17,10 +17,7 @@ TEST(DemEnergy, ConservedOver20000StepsWithUnbreakableBonds) {
       {"specimen", rb::test::disc_specimen(0.03, 0.0, 3)},
       {"density_kg_per_m3", 2661},
       {"contact", rb::test::rock_contact(1e6)},
-      {"loading",
-       {{"initial_velocity",
-         {{{"region", {{"shape", "annulus"}, {"center_m", {0, 0}}, {"outer_radius_m", 0.004}}},
-           {"radial_velocity_m_per_s", 2.0}}}}}}};
+      {"loading", rb::test::centre_kick(0.004, 2.0)}};
   Stepper s(rb::test::dem_case(dem, 1.0));
   auto& m = s.dem();
   const double e0 = m.kinetic_energy() + m.strain_energy();
@@ -77,10 +74,7 @@ TEST(DemEnergy, LocalDampingWorkIsBookedAsDissipation) {
       {"density_kg_per_m3", 2661},
       {"contact", rb::test::rock_contact(1e6)},
       {"local_damping", 0.2},
-      {"loading",
-       {{"initial_velocity",
-         {{{"region", {{"shape", "annulus"}, {"center_m", {0, 0}}, {"outer_radius_m", 0.004}}},
-           {"radial_velocity_m_per_s", 2.0}}}}}}};
+      {"loading", rb::test::centre_kick(0.004, 2.0)}};
   Stepper s(rb::test::dem_case(dem, 1.0));
   auto& m = s.dem();
   const double e0 = m.kinetic_energy() + m.strain_energy();

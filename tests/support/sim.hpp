@@ -45,6 +45,13 @@ inline nlohmann::json disc_specimen(double diameter_m, double borehole_m, int se
           {"radius_max_m", 0.51e-3},  {"seed", seed}};
 }
 
+/// "loading": a radial velocity kick of the disks within outer_radius_m of the centre.
+inline nlohmann::json centre_kick(double outer_radius_m, double v_m_per_s) {
+  const nlohmann::json region = {
+      {"shape", "annulus"}, {"center_m", {0, 0}}, {"outer_radius_m", outer_radius_m}};
+  return {{"initial_velocity", {{{"region", region}, {"radial_velocity_m_per_s", v_m_per_s}}}}};
+}
+
 inline nlohmann::json dem_case(nlohmann::json dem, double end_s, nlohmann::json dt = "auto") {
   return {{"modules", {{"dem", std::move(dem)}}},
           {"time", {{"end_s", end_s}, {"dt_s", std::move(dt)}}},

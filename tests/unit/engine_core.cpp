@@ -67,16 +67,15 @@ TEST(Grid, CrossPairsMatchBruteForce) {
                 (pairs.i[k - 1] == pairs.i[k] && pairs.j[k - 1] < pairs.j[k]));
 }
 
-TEST(Grid, IncidenceListsEveryPairOnBothSidesInOrder) {
+TEST(Grid, RowsOfListsEveryIndexUnderItsKeyInOrder) {
   const auto p = random_points(1000, 3);
   const PairList pairs = find_pairs(p.x, p.y, p.r, 0.0);
-  const Csr csr = incidence(pairs, p.x.size());
-  EXPECT_EQ(csr.item.size(), 2 * pairs.size());
+  const Csr csr = rows_of(pairs.j, p.x.size());
+  EXPECT_EQ(csr.item.size(), pairs.size());
   for (std::size_t e = 0; e < p.x.size(); ++e)
     for (auto k = csr.offset[e]; k < csr.offset[e + 1]; ++k) {
-      const auto c = csr.item[k];
-      EXPECT_TRUE(pairs.i[c] == e || pairs.j[c] == e);
-      if (k > csr.offset[e]) EXPECT_LT(csr.item[k - 1], c);
+      EXPECT_EQ(pairs.j[csr.item[k]], e);
+      if (k > csr.offset[e]) EXPECT_LT(csr.item[k - 1], csr.item[k]);
     }
 }
 
