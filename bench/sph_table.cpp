@@ -31,6 +31,8 @@ struct Row {
   std::int64_t steps = 0;
   double wall_s = 0, ns_per_particle_step = 0, cpu_ns_per_particle_step = 0, l1 = 0,
          l1_particle = 0, extra1 = 0, extra2 = 0, extra3 = 0, neighbours = 0;
+  // Sedov only: the viscous share of d^2/dt^2 sum m r^2 and the shell's angular spread.
+  double viscous_share = 0, shell_spread = 0;
   std::uint64_t hash = 0;
   // Wall time per particle-step in the neighbour rebuilds, the density/h solve and the force
   // pass (the rest: integration, step size, images, health checks), and the rebuild count.
@@ -93,13 +95,15 @@ Row run_sedov(int n_side, int threads, double gamma) {
   const auto g = run_timed(pb, 0.1, r);
   const exact::SedovSolution ex(gamma, 2);
   const double bin = 2.0 * s.half_width_m / s.n_side;
-  const diag::SedovErrors e = diag::sedov_errors(pb.store, ex, g->time_s(), s.energy_j, s.rho0, bin,
-                                                 pb.initial_r2_m2);
+  const diag::SedovErrors e =
+      diag::sedov_errors(pb.store, ex, g->time_s(), s.energy_j, s.rho0, bin, pb.initial_r2_m2);
   r.l1 = e.l1_rho;
   r.l1_particle = e.l1_rho_radial;
   r.extra1 = e.peak_rho;
   r.extra2 = e.r_moment / e.r_exact - 1.0;
   r.extra3 = e.r_shock / e.r_exact - 1.0;
+  r.viscous_share = e.viscous_virial_share;
+  r.shell_spread = e.shell_radius_spread;
   return r;
 }
 
@@ -114,7 +118,8 @@ int sph_table_main(int argc, char** argv) {
     if (std::strcmp(argv[k], "--csv") == 0 && k + 1 < argc) csv = argv[++k];
   }
   std::vector<Row> rows;
-  const std::vector<int> sod_n = quick ? std::vector<int>{180, 360} : std::vector<int>{180, 360, 720, 1440};
+  const std::vector<int> sod_n =
+      quick ? std::vector<int>{180, 360} : std::vector<int>{180, 360, 720, 1440};
   const std::vector<int> sedov_n = quick ? std::vector<int>{50} : std::vector<int>{50, 71, 93};
   std::printf("%-9s %6s %9s %3s %6s %9s %10s %10s %9s %9s %9s %9s %9s %5s %7s %7s %7s %5s %s\n",
               "case", "res", "particles", "thr", "steps", "wall_s", "ns/p-step", "cpu-ns/p-s",
@@ -122,13 +127,16 @@ int sph_table_main(int argc, char** argv) {
               "hash");
   auto emit = [&](const Row& r) {
     rows.push_back(r);
-    std::printf("%-9s %6d %9zu %3d %6lld %9.3f %10.1f %10.1f %9.5f %9.5f %9.4f %9.4f %9.4f "
-                "%5.1f %7.1f %7.1f %7.1f %5lld %016llx\n",
-                r.name.c_str(), r.resolution, r.particles, r.threads,
-                static_cast<long long>(r.steps), r.wall_s, r.ns_per_particle_step,
-                r.cpu_ns_per_particle_step, r.l1, r.l1_particle, r.extra1, r.extra2, r.extra3,
-                r.neighbours, r.ns_rebuild, r.ns_density, r.ns_force,
-                static_cast<long long>(r.rebuilds), static_cast<unsigned long long>(r.hash));
+    std::printf(
+        "%-9s %6d %9zu %3d %6lld %9.3f %10.1f %10.1f %9.5f %9.5f %9.4f %9.4f %9.4f "
+        "%5.1f %7.1f %7.1f %7.1f %5lld %016llx\n",
+        r.name.c_str(), r.resolution, r.particles, r.threads, static_cast<long long>(r.steps),
+        r.wall_s, r.ns_per_particle_step, r.cpu_ns_per_particle_step, r.l1, r.l1_particle, r.extra1,
+        r.extra2, r.extra3, r.neighbours, r.ns_rebuild, r.ns_density, r.ns_force,
+        static_cast<long long>(r.rebuilds), static_cast<unsigned long long>(r.hash));
+    if (r.name.rfind("sedov", 0) == 0)
+      std::printf("          viscous share of d2I/dt2 %.4f, shell radius spread %.4f R\n",
+                  r.viscous_share, r.shell_spread);
     std::fflush(stdout);
   };
   if (only.empty() || only == "sod")
@@ -138,25 +146,29 @@ int sph_table_main(int argc, char** argv) {
     for (int n : sedov_n)
       for (int t : {1, 2}) emit(run_sedov(n, t, 1.4));
   if (!quick && (only.empty() || only == "sedov")) emit(run_sedov(93, 2, 3.0));
-  std::printf("columns: sod: L1alt = particle-mean L1, x1 = density overshoot, x2 = velocity "
-              "overshoot (relative to the post-shock state, cross-section means), x3 = largest "
-              "single-particle velocity excess (lattice noise); sedov (res = particles per unit length; "
-              "gamma = 3 in a box of half-width 0.7): "
-              "L1alt = radial-profile L1, x1 = peak density of the binned profile, x2 = R_moment / "
-              "R_exact - 1, x3 = R_front (half peak) / R_exact - 1; ns:nbr, ns:rho, ns:frc = wall "
-              "ns per particle-step in neighbour rebuilds, the density/h solve and the force pass; "
-              "rebld = rebuilds\n");
+  std::printf(
+      "columns: sod: L1alt = particle-mean L1, x1 = density overshoot, x2 = velocity "
+      "overshoot (relative to the post-shock state, cross-section means), x3 = largest "
+      "single-particle velocity excess (lattice noise); sedov (res = particles per unit length; "
+      "gamma = 3 in a box of half-width 0.7): "
+      "L1alt = radial-profile L1, x1 = peak density of the binned profile, x2 = R_moment / "
+      "R_exact - 1, x3 = R_front (half peak) / R_exact - 1; ns:nbr, ns:rho, ns:frc = wall "
+      "ns per particle-step in neighbour rebuilds, the density/h solve and the force pass; "
+      "rebld = rebuilds\n");
   if (FILE* f = std::fopen(csv.c_str(), "w")) {
-    std::fprintf(f, "case,resolution,particles,threads,steps,wall_s,ns_per_particle_step,"
-                    "cpu_ns_per_particle_step,l1_rho,l1_alt,x1,x2,x3,neighbours,ns_rebuild,"
-                    "ns_density,ns_force,rebuilds\n");
+    std::fprintf(f,
+                 "case,resolution,particles,threads,steps,wall_s,ns_per_particle_step,"
+                 "cpu_ns_per_particle_step,l1_rho,l1_alt,x1,x2,x3,neighbours,ns_rebuild,"
+                 "ns_density,ns_force,rebuilds,viscous_share,shell_spread\n");
     for (const Row& r : rows)
-      std::fprintf(f, "%s,%d,%zu,%d,%lld,%.6f,%.3f,%.3f,%.6g,%.6g,%.6g,%.6g,%.6g,%.2f,%.2f,%.2f,%.2f,%lld\n",
+      std::fprintf(f,
+                   "%s,%d,%zu,%d,%lld,%.6f,%.3f,%.3f,%.6g,%.6g,%.6g,%.6g,%.6g,%.2f,%.2f,%.2f,%.2f,%"
+                   "lld,%.6g,%.6g\n",
                    r.name.c_str(), r.resolution, r.particles, r.threads,
                    static_cast<long long>(r.steps), r.wall_s, r.ns_per_particle_step,
                    r.cpu_ns_per_particle_step, r.l1, r.l1_particle, r.extra1, r.extra2, r.extra3,
                    r.neighbours, r.ns_rebuild, r.ns_density, r.ns_force,
-                   static_cast<long long>(r.rebuilds));
+                   static_cast<long long>(r.rebuilds), r.viscous_share, r.shell_spread);
     std::fclose(f);
     std::printf("wrote %s\n", csv.c_str());
   }

@@ -1,6 +1,7 @@
 #include "modules/sph/diagnostics.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstring>
 #include <numbers>
@@ -43,7 +44,8 @@ TubeErrors tube_errors(const GasStore& s, const exact::RiemannSolution& ex, doub
   if (shock) {
     // Cross-section means over slabs |x_j - x_i| <= h_i / 2, from prefix sums over the particles
     // sorted by x (ties by index: a fixed order). Slabs of particles near the window's ends
-    // reach beyond it; the sorted set is taken wider (largest h) on both sides so they are complete.
+    // reach beyond it; the sorted set is taken wider (largest h) on both sides so they are
+    // complete.
     std::vector<std::size_t> idx;
     double hmax = 0.0;
     for (std::size_t i = 0; i < s.count; ++i) hmax = std::max(hmax, s.h[i]);
@@ -84,9 +86,8 @@ TubeErrors tube_errors(const GasStore& s, const exact::RiemannSolution& ex, doub
   return e;
 }
 
-SedovErrors sedov_errors(const GasStore& s, const exact::SedovSolution& ex, double t,
-                         double energy, double rho0, double bin,
-                         std::span<const double> initial_r2) {
+SedovErrors sedov_errors(const GasStore& s, const exact::SedovSolution& ex, double t, double energy,
+                         double rho0, double bin, std::span<const double> initial_r2) {
   SedovErrors e;
   const double R = ex.shock_radius(t, energy, rho0), rw = 1.25 * R;
   e.r_exact = R;
@@ -119,7 +120,8 @@ SedovErrors sedov_errors(const GasStore& s, const exact::SedovSolution& ex, doub
   for (std::size_t k = 0; k < nb; ++k) {
     const double r0 = k * bin, r1 = std::min(rw, (k + 1) * bin);
     double ex_mean = 0.0;
-    for (int q = 0; q < 16; ++q) ex_mean += ex.state(r0 + (q + 0.5) / 16 * (r1 - r0), t, energy, rho0).rho;
+    for (int q = 0; q < 16; ++q)
+      ex_mean += ex.state(r0 + (q + 0.5) / 16 * (r1 - r0), t, energy, rho0).rho;
     ex_mean /= 16;
     prof[k] = bcnt[k] ? bsum[k] / bcnt[k] : 0.0;
     rad += std::abs(prof[k] - ex_mean) * (r1 - r0);
@@ -146,6 +148,44 @@ SedovErrors sedov_errors(const GasStore& s, const exact::SedovSolution& ex, doub
       i2 += s.m[i] * (s.x[i] * s.x[i] + s.y[i] * s.y[i] - initial_r2[s.id[i]]);
     const double c = 2.0 * std::numbers::pi * rho0 * ex.displaced_mass_moment();
     e.r_moment = i2 > 0.0 ? std::pow(i2 / c, 0.25) : 0.0;
+  }
+  {
+    // Viscous share of the virial (see the header), over all particles.
+    double xa = 0.0, pv = 0.0, kin2 = 0.0;
+    for (std::size_t i = 0; i < s.count; ++i) {
+      xa += s.m[i] * (s.x[i] * s.ax[i] + s.y[i] * s.ay[i]);
+      pv += s.m[i] * s.p[i] / s.rho[i];
+      kin2 += s.m[i] * (s.vx[i] * s.vx[i] + s.vy[i] * s.vy[i]);
+    }
+    const double rest = 2.0 * kin2 + 4.0 * pv;
+    if (rest > 0.0) e.viscous_virial_share = 2.0 * (xa - 2.0 * pv) / rest;
+  }
+  {
+    std::array<double, kShellSectors> sw{}, sr{};
+    for (std::size_t i = 0; i < s.count; ++i) {
+      const double r = std::hypot(s.x[i], s.y[i]);
+      if (r <= 0.5 * R || r >= rw || !(s.rho[i] > rho0)) continue;
+      const double th = std::atan2(s.y[i], s.x[i]) + std::numbers::pi;
+      const auto k = std::min<std::size_t>(
+          kShellSectors - 1,
+          static_cast<std::size_t>(th / (2.0 * std::numbers::pi) * kShellSectors));
+      const double w = s.m[i] * (s.rho[i] - rho0);
+      sw[k] += w;
+      sr[k] += w * r;
+    }
+    double m1 = 0.0, m2 = 0.0;
+    int used = 0;
+    for (int k = 0; k < kShellSectors; ++k) {
+      if (!(sw[k] > 0.0)) continue;
+      const double q = sr[k] / sw[k] / R;
+      m1 += q;
+      m2 += q * q;
+      ++used;
+    }
+    if (used > 1) {
+      m1 /= used;
+      e.shell_radius_spread = std::sqrt(std::max(m2 / used - m1 * m1, 0.0));
+    }
   }
   // Velocity front: outermost bin whose mean radial velocity exceeds half the exact value just
   // behind the shock, interpolated to the crossing.

@@ -14,9 +14,9 @@
 namespace rb::sph::diag {
 
 struct TubeErrors {
-  double l1_rho = 0.0;           ///< volume-weighted window average
-  double l1_rho_particle = 0.0;  ///< particle mean in the window
-  double l1_u = 0.0, l1_p = 0.0; ///< volume-weighted, velocity and pressure
+  double l1_rho = 0.0;            ///< volume-weighted window average
+  double l1_rho_particle = 0.0;   ///< particle mean in the window
+  double l1_u = 0.0, l1_p = 0.0;  ///< volume-weighted, velocity and pressure
   std::size_t n_window = 0;
   /// Post-shock oscillation: the largest relative excess over the exact post-shock value of
   /// rho, v_x, p of the cross-section mean profile between the contact (plus 4 h) and the
@@ -55,18 +55,29 @@ struct SedovErrors {
   /// the discrete int (rho - rho0) r^2 dA, which no smoothing of the mass by a kernel or a
   /// bin changes (a radially symmetric smoothing adds <s^2> times the displaced mass, which is
   /// zero), so R_m carries no estimator bias from the shock's width: on the exact Lagrangian
-  /// particle map it is within 0.02 % of R at every spacing above, for both gammas. It measures where
-  /// the swept-up mass is, which in the similarity solution fixes R. In 2D its rate obeys the
+  /// particle map it is within 0.02 % of R at every spacing above, for both gammas. It measures
+  /// where the swept-up mass is, which in the similarity solution fixes R. In 2D its rate obeys the
   /// virial identity d^2/dt^2 int rho r^2 dA = 4 E_kin + 4 (gamma - 1) E_int.
   double r_moment = 0.0;
   double r_exact = 0.0;
+  /// Share of the artificial viscosity in d^2/dt^2 sum m r^2 = 2 sum m v^2 + 2 sum m x.a: the
+  /// pressure force's part of sum m x.a is exactly 2 sum m P / rho (the discrete virial identity,
+  /// tests/unit/sph_conservation.cpp), so the viscous part is sum m x.a - 2 sum m P / rho,
+  /// reported against 2 sum m v^2 + 4 sum m P / rho (the similarity solution's d^2 I/dt^2, which
+  /// has none). Needs the accelerations of the current state without external forces; >= 0,
+  /// since every viscous pair force pushes its pair apart. It is what moves R_m ahead of R.
+  double viscous_virial_share = 0.0;
+  /// Angular isotropy of the shell: the rms over kShellSectors equal sectors of the shell radius,
+  /// sum w r / sum w with w = m max(rho - rho0, 0) over 0.5 R < r < 1.25 R, relative to R (a
+  /// lattice imprints its symmetry on the blast; 0 for a round shell).
+  double shell_radius_spread = 0.0;
 };
+inline constexpr int kShellSectors = 48;
 /// initial_r2_by_id: squared initial distance of each particle from the blast centre, indexed
 /// by particle id (cases::Problem::initial_r2_m2); may be empty (then r_moment = 0). Particles
 /// are assumed not to have crossed a periodic boundary (the blast must stay inside the box).
-SedovErrors sedov_errors(const GasStore& s, const exact::SedovSolution& ex, double t,
-                         double energy, double rho0, double bin_m,
-                         std::span<const double> initial_r2_by_id = {});
+SedovErrors sedov_errors(const GasStore& s, const exact::SedovSolution& ex, double t, double energy,
+                         double rho0, double bin_m, std::span<const double> initial_r2_by_id = {});
 
 /// FNV-1a (64 bit) over the bytes of the state fields of the gas particles [0, count): equal
 /// hashes mean bit-identical states.

@@ -99,6 +99,56 @@ TEST(SphConservation, ViscosityOnlyHeats) {
   EXPECT_NEAR(work, -heat, 1e-13 * heat);
 }
 
+// Discrete virial identity of the pressure force. With the grad-h kernel gradient,
+// sum_b m_b (x_a - x_b).grad_a W_ab(h_a) = -2 rho_a Omega_a; with the IAD gradient,
+// sum_b (m_b / rho_a) d.C_a d W_ab = 2 by the definition of C; either way, and for any blend
+// of the two, sum_a m_a x_a.a_a = 2 sum_a m_a P_a / rho_a = 2 (gamma - 1) E_int exactly, as
+// int x.grad P dA = -2 int P dA in the continuum. The artificial viscosity only adds to it (each
+// viscous pair force pushes its pair apart): that excess is what moves the Sedov blast's moment
+// radius ahead of the similarity solution (diag::SedovErrors::viscous_virial_share).
+TEST(SphConservation, PressureForceSatisfiesTheVirialIdentity) {
+  for (const GradientKind grad : {GradientKind::kernel, GradientKind::iad}) {
+    double visc_excess = 0.0;
+    for (const bool viscous : {false, true}) {
+      // A jittered lattice patch centred on the origin (round-off in x.a stays small against
+      // the sums), with random velocities, masses and energies and two materials: its edges are
+      // a free surface, but not so ragged that Omega meets its floor, which the identity
+      // excludes (the floor is a safeguard that changes the force of the particle it acts on).
+      GasStore s;
+      const ic::Points pts = ic::hex_lattice(-0.5, 0.5, -0.5, 0.5, 20, 24);
+      std::uint64_t st = 11;
+      for (std::size_t k = 0; k < pts.x.size(); ++k) {
+        const double jx = 0.02 * (ic::uniform01(st) - 0.5), jy = 0.02 * (ic::uniform01(st) - 0.5);
+        const double vx = ic::uniform01(st) - 0.5, vy = ic::uniform01(st) - 0.5;
+        const double m = (0.7 + 0.6 * ic::uniform01(st)) / 480, u = 0.5 + 2.0 * ic::uniform01(st);
+        add_particle(s, pts.x[k] + jx, pts.y[k] + jy, vx, vy, m, 0.06, u, k % 2);
+      }
+      SchemeParams p;
+      p.gradient = grad;
+      p.viscosity_switch = false;  // alpha = alpha_max everywhere
+      p.alpha_max = viscous ? 1.0 : 0.0;
+      p.beta = viscous ? 2.0 : 0.0;
+      GasDynamics g(s, {IdealGas{1.4}, IdealGas{5.0 / 3.0}}, p, Boundaries{});
+      g.initialise();
+      double xa = 0.0, pv = 0.0, scale = 0.0;
+      for (std::size_t i = 0; i < s.count; ++i) {
+        const double t = s.m[i] * (s.x[i] * s.ax[i] + s.y[i] * s.ay[i]);
+        xa += t;
+        scale += std::abs(t);
+        pv += s.m[i] * s.p[i] / s.rho[i];
+      }
+      ASSERT_EQ(g.stats().omega_floored, 0);
+      ASSERT_EQ(g.stats().h_capped, 0);
+      if (!viscous) {
+        EXPECT_NEAR(xa, 2.0 * pv, 1e-12 * scale) << "gradient " << static_cast<int>(grad);
+      } else {
+        visc_excess = xa - 2.0 * pv;
+        EXPECT_GT(visc_excess, 1e-3 * scale) << "gradient " << static_cast<int>(grad);
+      }
+    }
+  }
+}
+
 // After the h solve every particle satisfies h = eta (m / rho)^(1/2) to the Newton tolerance,
 // and Omega matches the definition 1 + h/(2 rho) d rho / dh by a finite difference.
 TEST(SphConservation, SmoothingLengthConsistentWithDensity) {
@@ -136,7 +186,8 @@ double linear_pressure_acceleration_error(GradientKind grad, double stretch) {
   p.alpha_u = 0.0;
   double m, h;
   ic::lattice_consistent_mass(p.kernel, dx, dy, true, 1.0, p.eta, m, h);
-  for (std::size_t k = 0; k < pts.x.size(); ++k) add_particle(s, pts.x[k], pts.y[k], 0, 0, m, h, 1.0, 0);
+  for (std::size_t k = 0; k < pts.x.size(); ++k)
+    add_particle(s, pts.x[k], pts.y[k], 0, 0, m, h, 1.0, 0);
   GasDynamics g(s, {IdealGas{1.4}}, p, Boundaries{});
   g.initialise();
   const double p0 = 10.0, grad_p = 2.0;
