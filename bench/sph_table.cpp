@@ -1,13 +1,17 @@
-// Whole-case speed against error for the gas module (bench_sph --table [--quick] [--csv FILE]):
+// Whole-case speed against error for the gas module
+// (bench_sph --table [--quick] [--only sod|sedov] [--repeat N] [--csv FILE]):
 // Sod in a 2D strip (720 and 1440 particles along the tube and coarser), the cylindrical Sedov
 // blast (gamma = 1.4, E = 1, rho0 = 1, t = 0.1) at up to 10,000 particles, each on 1 and 2
 // threads. The two thread counts must give the same state hash (printed); the time per
 // particle-step is the stepping wall time over (gas particles x steps), and beside it the
-// process CPU time (all threads) over the same, which a loaded machine inflates less.
+// process CPU time (all threads) over the same, which a loaded machine inflates less. With
+// --repeat N each row is run N times and the fastest run is reported; every rerun must give the
+// same state hash (else the table exits with status 1).
 #include <tbb/global_control.h>
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <ctime>
 #include <memory>
@@ -111,11 +115,13 @@ Row run_sedov(int n_side, int threads, double gamma) {
 
 int sph_table_main(int argc, char** argv) {
   bool quick = false;
+  int repeat = 1;  // runs per row: the fastest is reported, and all must give the same state
   std::string csv = "sph_table.csv", only;
   for (int k = 1; k < argc; ++k) {
     if (std::strcmp(argv[k], "--quick") == 0) quick = true;
     if (std::strcmp(argv[k], "--only") == 0 && k + 1 < argc) only = argv[++k];
     if (std::strcmp(argv[k], "--csv") == 0 && k + 1 < argc) csv = argv[++k];
+    if (std::strcmp(argv[k], "--repeat") == 0 && k + 1 < argc) repeat = std::atoi(argv[++k]);
   }
   std::vector<Row> rows;
   const std::vector<int> sod_n =
@@ -125,6 +131,24 @@ int sph_table_main(int argc, char** argv) {
               "case", "res", "particles", "thr", "steps", "wall_s", "ns/p-step", "cpu-ns/p-s",
               "L1rho", "L1alt", "x1", "x2", "x3", "nbrs", "ns:nbr", "ns:rho", "ns:frc", "rebld",
               "hash");
+  bool reruns_differ = false;
+  // The fastest of `repeat` runs of a row (this machine's speed drifts between runs); every
+  // rerun must reproduce the first run's state hash.
+  auto best_of = [&](auto&& run) {
+    Row best = run();
+    for (int k = 1; k < repeat; ++k) {
+      const Row r = run();
+      if (r.hash != best.hash) {
+        std::fprintf(
+            stderr, "bench_sph: %s %d on %d threads: rerun %d gave state %016llx, not %016llx\n",
+            r.name.c_str(), r.resolution, r.threads, k, static_cast<unsigned long long>(r.hash),
+            static_cast<unsigned long long>(best.hash));
+        reruns_differ = true;
+      }
+      if (r.wall_s < best.wall_s) best = r;
+    }
+    return best;
+  };
   auto emit = [&](const Row& r) {
     rows.push_back(r);
     std::printf(
@@ -141,11 +165,12 @@ int sph_table_main(int argc, char** argv) {
   };
   if (only.empty() || only == "sod")
     for (int n : sod_n)
-      for (int t : {1, 2}) emit(run_sod(n, t));
+      for (int t : {1, 2}) emit(best_of([&] { return run_sod(n, t); }));
   if (only.empty() || only == "sedov")
     for (int n : sedov_n)
-      for (int t : {1, 2}) emit(run_sedov(n, t, 1.4));
-  if (!quick && (only.empty() || only == "sedov")) emit(run_sedov(93, 2, 3.0));
+      for (int t : {1, 2}) emit(best_of([&] { return run_sedov(n, t, 1.4); }));
+  if (!quick && (only.empty() || only == "sedov"))
+    emit(best_of([&] { return run_sedov(93, 2, 3.0); }));
   std::printf(
       "columns: sod: L1alt = particle-mean L1, x1 = density overshoot, x2 = velocity "
       "overshoot (relative to the post-shock state, cross-section means), x3 = largest "
@@ -172,5 +197,5 @@ int sph_table_main(int argc, char** argv) {
     std::fclose(f);
     std::printf("wrote %s\n", csv.c_str());
   }
-  return 0;
+  return reruns_differ ? 1 : 0;
 }
