@@ -58,15 +58,15 @@ BlastRun run_sedov(double gamma, int n_side) {
 // virial is measured directly (diag::SedovErrors::viscous_virial_share) and checked to fall with
 // h; R_m / R - 1 does not fall with it over these spacings, so something else that scales with
 // h pulls the other way (our reading, not measured: the energy deposit, h wide, which starts the
-// blast behind). The front estimates (binned
-// density at half its peak, binned velocity at half the post-shock value) are printed beside it:
-// they read further out (gamma = 1.4: +4.9 %, +3.3 %, +2.6 % for the density front) because the
-// summation density spreads the thin shell over ~2 h, which moves them out even for exact particle
-// positions (+1.6 % on the exact map at 2,900 and 10,044 particles); their bias falls with h,
-// checked here as the velocity front error falling with resolution and its first-order
-// extrapolation R(h -> 0) within 2 %. Also: the density L1 falls with resolution, energy is
-// conserved to the integrator's error (measured 1e-3 for gamma = 1.4, 3e-3 for gamma = 3: the first
-// steps, with a few very hot particles, dominate), momentum to round-off.
+// blast behind). The front estimates (binned density at half its peak, binned velocity at half
+// the post-shock value) are printed beside it: they read further out (gamma = 1.4: +4.9 %, +3.3 %,
+// +2.6 % for the density front) because the summation density spreads the thin shell over ~2 h,
+// which moves them out even for exact particle positions (+1.6 % on the exact map at 2,900 and
+// 10,044 particles); their bias falls with h, checked here as the velocity front error falling with
+// resolution and its first-order extrapolation R(h -> 0) within 2 %. Also: the density L1 falls
+// with resolution, energy is conserved to the integrator's error (measured 1e-3 for gamma = 1.4,
+// 3e-3 for gamma = 3: the first steps, with a few very hot particles, dominate), momentum to
+// round-off.
 TEST(SphBlast, SedovShockRadiusConvergesToSimilaritySolution) {
   for (const double gamma : {1.4, 3.0}) {
     double prev_l1 = 1e9, prev_share = 0.0, err[2] = {0, 0};
