@@ -48,7 +48,6 @@ void parallel_for_balanced(std::size_t n, Body&& body, std::size_t grain = 256) 
       tbb::simple_partitioner());
 }
 
-/// Sum of chunk(begin, end) over fixed chunks of kReduceChunk items, combined in order.
 /// chunk(begin, end) for each fixed chunk of kReduceChunk items, in chunk order.
 template <class Chunk>
 std::vector<double> chunk_results(std::size_t n, Chunk&& chunk) {
@@ -68,6 +67,7 @@ std::vector<double> chunk_results(std::size_t n, Chunk&& chunk) {
   return part;
 }
 
+/// Sum of chunk(begin, end) over fixed chunks of kReduceChunk items, combined in order.
 template <class Chunk>
 double ordered_sum(std::size_t n, Chunk&& chunk) {
   if (n == 0) return 0.0;

@@ -163,7 +163,6 @@ class GasDynamics {
  private:
   template <class K> void density_pass(bool& need_rebuild);
   template <class K, bool kIad> void force_pass();
-  void eos_pass();
   void rebuild();
   void make_images();
   void refresh_image_kinematics();
@@ -220,7 +219,7 @@ class GasDynamics {
   std::vector<std::uint32_t> nnb_;
   std::vector<std::uint32_t> scratch_passes_;
   std::vector<std::uint8_t> scratch_state_;
-  std::vector<double> scratch_reach_, scratch_query_;
+  std::vector<double> scratch_reach_;
   std::vector<double> c00_, c01_, c11_;  ///< (1 - f) C (symmetric), real particles
   std::vector<double> blend_;            ///< f, the kernel-gradient share, real particles
   std::vector<double> scratch_ratio_;    ///< eigenvalue ratio of the IAD matrix, real
