@@ -4,6 +4,7 @@
 #include <array>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 
@@ -118,19 +119,60 @@ void GasDynamics::predict(double dt_s, bool zero_external) {
   time_ += dt_s;
 }
 
+// A pair's separation has changed since the build by at most |D_a - D_b|, D the displacements
+// (an image's is its source's, mirrored across a wall), and |D_a - D_b| <= 2 max_k |D_k - c|
+// for any vector c. c = 0 gives the plain Verlet bound 2 max |D|. c = the centre of the box
+// around all D is the bound for gas in bulk motion: a tube whose shocked gas has moved by L and
+// whose unshocked gas is at rest has max |D - c| = L/2, so its lists last twice as long. Mirrored
+// displacements enter only for particles within the largest reach of a wall: any other's image
+// is farther than every reach from every real particle, so it pairs with none. Both bounds are
+// exact reductions (max, min), so the result does not depend on the threads.
+double GasDynamics::pair_drift_bound() const {
+  const std::size_t n = s_.count;
+  struct Mirror {
+    bool lo, hi;
+    double lo_m, hi_m;
+  };
+  auto mirror_of = [&](const AxisBoundary& ab) {
+    const bool w = ab.kind == BoundaryKind::walls;
+    return Mirror{w, w, ab.lo_m, ab.hi_m};
+  };
+  const Mirror mx = mirror_of(bounds_.x), my = mirror_of(bounds_.y);
+  const double near = reach_max_;
+  // Calls f(dx, dy) for particle i's displacement and for each mirrored one that can matter.
+  auto visit = [&](std::size_t i, auto&& f) {
+    const double dx = s_.x[i] - x_build_[i], dy = s_.y[i] - y_build_[i];
+    f(dx, dy);
+    const bool nx = (mx.lo && s_.x[i] - mx.lo_m < near) || (mx.hi && mx.hi_m - s_.x[i] < near);
+    const bool ny = (my.lo && s_.y[i] - my.lo_m < near) || (my.hi && my.hi_m - s_.y[i] < near);
+    if (nx) f(-dx, dy);
+    if (ny) f(dx, -dy);
+    if (nx && ny) f(-dx, -dy);
+  };
+  auto reduce = [&](auto&& value) {
+    return rb::ordered_max(
+        n,
+        [&](std::size_t b, std::size_t e) {
+          double m = -std::numeric_limits<double>::infinity();
+          for (std::size_t i = b; i < e; ++i)
+            visit(i, [&](double dx, double dy) { m = std::max(m, value(dx, dy)); });
+          return m;
+        },
+        0.0);
+  };
+  const double r2 = reduce([](double dx, double dy) { return dx * dx + dy * dy; });
+  const double x_hi = reduce([](double dx, double) { return dx; });
+  const double x_lo = -reduce([](double dx, double) { return -dx; });
+  const double y_hi = reduce([](double, double dy) { return dy; });
+  const double y_lo = -reduce([](double, double dy) { return -dy; });
+  const double cx = 0.5 * (x_lo + x_hi), cy = 0.5 * (y_lo + y_hi);
+  const double r2c =
+      reduce([&](double dx, double dy) { return (dx - cx) * (dx - cx) + (dy - cy) * (dy - cy); });
+  return 2.0 * std::sqrt(std::min(r2, r2c));
+}
+
 void GasDynamics::update_neighbours() {
-  if (lists_valid_) {
-    const double d2 = rb::ordered_max(s_.count, [&](std::size_t b, std::size_t e) {
-      double m = 0.0;
-      for (std::size_t i = b; i < e; ++i) {
-        const double dx = s_.x[i] - x_build_[i], dy = s_.y[i] - y_build_[i];
-        m = std::max(m, dx * dx + dy * dy);
-      }
-      return m;
-    });
-    // Any pair's separation changed by at most 2 max|displacement| since the build.
-    if (4.0 * d2 >= pad_ * pad_) lists_valid_ = false;
-  }
+  if (lists_valid_ && pair_drift_bound() >= pad_) lists_valid_ = false;
   if (!lists_valid_) {
     rebuild();
   } else {
@@ -292,6 +334,11 @@ void GasDynamics::rebuild() {
       reach_build_[i] = kSupport * s_.h[i] * (1.0 + params_.reach_margin) * g;
     }
   });
+  reach_max_ = pad_ + rb::ordered_max(n, [&](std::size_t b, std::size_t e) {
+                 double m = 0.0;
+                 for (std::size_t i = b; i < e; ++i) m = std::max(m, reach_build_[i]);
+                 return m;
+               });
   make_images();
   const std::size_t nt = s_.total();
   std::vector<double>& reach = scratch_reach_;
@@ -972,6 +1019,54 @@ Totals GasDynamics::totals() const {
     return s;
   });
   return t;
+}
+
+std::size_t GasDynamics::missing_pairs() const {
+  const std::size_t n = s_.count;
+  struct Map {
+    double s, o;
+  };
+  auto maps = [](const AxisBoundary& ab) {
+    std::vector<Map> m{{1.0, 0.0}};
+    const double len = ab.hi_m - ab.lo_m;
+    if (ab.kind == BoundaryKind::periodic) {
+      m.push_back({1.0, len});
+      m.push_back({1.0, -len});
+    } else if (ab.kind == BoundaryKind::walls) {
+      m.push_back({-1.0, 2.0 * ab.lo_m});
+      m.push_back({-1.0, 2.0 * ab.hi_m});
+    }
+    return m;
+  };
+  const std::vector<Map> mx = maps(bounds_.x), my = maps(bounds_.y);
+  const rb::Csr& rows = rows_.rows();
+  auto same = [](double a, double b) { return std::abs(a - b) <= 1e-12 * (1.0 + std::abs(b)); };
+  std::size_t missing = 0;
+  for (std::size_t a = 0; a < n; ++a) {
+    for (std::size_t j = 0; j < n; ++j)
+      for (const Map& tx : mx)
+        for (const Map& ty : my) {
+          const bool identity = tx.s == 1.0 && tx.o == 0.0 && ty.s == 1.0 && ty.o == 0.0;
+          if (identity && j == a) continue;
+          const double bx = tx.s * s_.x[j] + tx.o, by = ty.s * s_.y[j] + ty.o;
+          const double reach = kSupport * std::max(s_.h[a], s_.h[j]);
+          const double dx = s_.x[a] - bx, dy = s_.y[a] - by;
+          if (dx * dx + dy * dy >= reach * reach) continue;
+          bool found = false;
+          for (std::uint32_t k = rows.offset[a]; k < rows.offset[a + 1] && !found; ++k) {
+            const std::uint32_t g = rows.item[k];
+            if (g < n) {
+              found = identity && g == j;
+            } else if (g - n < images_.size()) {
+              const Image& im = images_[g - n];
+              found = im.source == j && same(im.sx, tx.s) && same(im.ox, tx.o) &&
+                      same(im.sy, ty.s) && same(im.oy, ty.o);
+            }
+          }
+          if (!found) ++missing;
+        }
+  }
+  return missing;
 }
 
 std::optional<std::string> GasDynamics::check_health() const {

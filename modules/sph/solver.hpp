@@ -152,6 +152,11 @@ class GasDynamics {
   Totals totals() const;
   /// Empty if healthy, else a message naming the first bad particle.
   std::optional<std::string> check_health() const;
+  /// Pairs the current rows miss, by brute force (O(N^2), for tests): every real particle a and
+  /// every real particle or image b' of one (its periodic copies one period away and its
+  /// mirrors in the walls, on either axis and both) with |x_a - x_b'| < 2 max(h_a, h_b) must
+  /// be in a's row, as b or as an image of b with the same transform.
+  std::size_t missing_pairs() const;
 
   const SolverStats& stats() const { return stats_; }
   const SchemeParams& params() const { return params_; }
@@ -193,7 +198,10 @@ class GasDynamics {
   rb::NeighbourRows rows_;
   std::vector<double> x_build_, y_build_, reach_build_;
   double pad_ = 0.0;
+  double reach_max_ = 0.0;  ///< largest reach + pad at the last build
   bool lists_valid_ = false;
+  /// Bound on how much any pair's separation has changed since the last build (see .cpp).
+  double pair_drift_bound() const;
 
   // Packed copies of the fields each neighbour loop reads (one or two cache lines per
   // neighbour instead of one per field), refreshed before the loop.

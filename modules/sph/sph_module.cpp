@@ -288,9 +288,24 @@ void SphModule::write_frame(ResultFile& out, double t_s) {
   const std::size_t n = s.count;
   buf_.resize(n);
   for (std::size_t i = 0; i < n; ++i) buf_[i] = static_cast<double>(s.id[i]);
+  // The solver brings particles back into a periodic box only when it rebuilds its rows, which
+  // gas in bulk motion rarely needs: frames show every particle inside the box.
+  auto wrapped = [n](const std::vector<double>& q, const AxisBoundary& ab, std::vector<double>& o) {
+    o.assign(q.begin(), q.begin() + static_cast<std::ptrdiff_t>(n));
+    if (ab.kind != BoundaryKind::periodic) return;
+    const double len = ab.hi_m - ab.lo_m;
+    for (double& v : o) {
+      v = ab.lo_m + std::fmod(v - ab.lo_m, len);
+      if (v < ab.lo_m) v += len;
+      if (v >= ab.hi_m) v -= len;
+    }
+  };
+  wrapped(s.x, solver_->boundaries().x, x_out_);
+  wrapped(s.y, solver_->boundaries().y, y_out_);
   auto first = [n](const std::vector<double>& v) { return std::span<const double>(v.data(), n); };
-  out.append_frame(frames_, t_s, {first(s.x), first(s.y), first(s.vx), first(s.vy), first(s.rho), first(s.p),
-                                  first(s.u), first(s.h), first(s.alpha), first(s.m), first(buf_)});
+  out.append_frame(frames_, t_s,
+                   {first(x_out_), first(y_out_), first(s.vx), first(s.vy), first(s.rho),
+                    first(s.p), first(s.u), first(s.h), first(s.alpha), first(s.m), first(buf_)});
 }
 
 void SphModule::hash_state(StateHasher& h) const {

@@ -57,7 +57,7 @@ class SphModule final : public Module {
   std::vector<double> sedov_initial_r2_;  ///< by particle id, for the moment blast radius
   cases::ChargeSpec charge_;
   int frames_ = -1;
-  std::vector<double> buf_;
+  std::vector<double> buf_, x_out_, y_out_;  ///< ids; positions wrapped into periodic boxes
 };
 
 std::unique_ptr<Module> make_sph_module(const CaseNode& node, Scene& scene);

@@ -1,8 +1,13 @@
 // Neighbour rows of the gas solver: where gas expands, rows reach the growth of h that div v
 // predicts (SchemeParams::reach_growth_steps), so the rarefying centre of a blast does not
 // outgrow its rows every few steps (each time forcing a rebuild and a second density pass).
+// Rows are rebuilt only when the pairs' separations may have drifted by a skin's width, with
+// the displacements measured from the centre of their bounding box (bulk motion is free); the
+// rows are checked against brute force at every step of flows with shocks, walls, periodic
+// images and bulk motion.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdio>
 
 #include "modules/sph/cases.hpp"
@@ -22,7 +27,109 @@ SolverStats sedov_stats(double growth_steps) {
   return g->stats();
 }
 
+/// Steps the problem to t_end and counts the pairs the rows miss after every step.
+struct RowCheck {
+  std::int64_t steps = 0, rebuilds = 0;
+  std::size_t missing = 0;
+};
+RowCheck check_rows(cases::Problem& pb, double t_end, std::int64_t max_steps = 100000) {
+  auto g = cases::make_solver(pb);
+  RowCheck c;
+  c.missing = g->missing_pairs();
+  while (g->time_s() < t_end && c.steps < max_steps) {
+    g->step(std::min(g->critical_dt_s(), t_end - g->time_s()));
+    ++c.steps;
+    c.missing += g->missing_pairs();
+    if (auto e = g->check_health()) ADD_FAILURE() << *e;
+  }
+  c.rebuilds = g->stats().rebuilds;
+  return c;
+}
+
+/// Rows with no margin beyond 2h and a thin skin: any pair the rebuild test lets drift past the
+/// skin shows up as a missing pair.
+SchemeParams tight() {
+  SchemeParams p;
+  p.reach_margin = 0.0;
+  p.skin = 0.05;
+  return p;
+}
+
+cases::TubeSpec small_tube() {
+  cases::TubeSpec t;
+  t.n_along = 60;
+  t.rows_low = 4;
+  return t;
+}
+
 }  // namespace
+
+TEST(SphRows, BruteForceCheckSeesAStaleRow) {
+  cases::Problem pb = cases::sedov(
+      [] {
+        cases::SedovSpec s;
+        s.n_side = 20;
+        return s;
+      }(),
+      SchemeParams{});
+  auto g = cases::make_solver(pb);
+  ASSERT_EQ(g->missing_pairs(), 0u);
+  // Carry one particle three smoothing lengths away behind the rows' back.
+  g->store().x[7] += 3.0 * g->store().h[7];
+  EXPECT_GT(g->missing_pairs(), 0u);
+}
+
+TEST(SphRows, RowsStayCompleteInAShockTube) {
+  cases::Problem pb = cases::shock_tube(small_tube(), tight());
+  const RowCheck c = check_rows(pb, 0.2);
+  std::printf("Sod, %zu particles: %lld steps, %lld rebuilds\n", pb.store.count,
+              static_cast<long long>(c.steps), static_cast<long long>(c.rebuilds));
+  EXPECT_EQ(c.missing, 0u);
+}
+
+// Gas streaming at Mach 3 into the right wall: the wall's mirror images move against their
+// sources, so their mirrored displacements must enter the bound.
+TEST(SphRows, RowsStayCompleteInGasStreamingIntoAWall) {
+  cases::TubeSpec t = small_tube();
+  t.left = {1.0, 3.0, 1.0};
+  t.right = {1.0, 3.0, 1.0};
+  t.x_hi = 0.3;
+  cases::Problem pb = cases::shock_tube(t, tight());
+  const RowCheck c = check_rows(pb, 0.1);
+  std::printf("stream into a wall, %zu particles: %lld steps, %lld rebuilds\n", pb.store.count,
+              static_cast<long long>(c.steps), static_cast<long long>(c.rebuilds));
+  EXPECT_EQ(c.missing, 0u);
+}
+
+TEST(SphRows, RowsStayCompleteInABlast) {
+  cases::SedovSpec s;
+  s.n_side = 30;
+  cases::Problem pb = cases::sedov(s, tight());
+  const RowCheck c = check_rows(pb, 0.1);
+  std::printf("Sedov, %zu particles: %lld steps, %lld rebuilds\n", pb.store.count,
+              static_cast<long long>(c.steps), static_cast<long long>(c.rebuilds));
+  EXPECT_EQ(c.missing, 0u);
+}
+
+// Uniform motion does not change any pair's separation: the rows built at the start serve
+// throughout (with the bound from the origin, the gas below would move a skin's width in about
+// two steps and be rebuilt some 25 times), across the periodic box's edges too.
+TEST(SphRows, GasInUniformMotionKeepsItsRows) {
+  cases::SedovSpec s;
+  s.n_side = 30;
+  s.energy_j = 0.0;
+  s.p_background = 1.0;
+  cases::Problem pb = cases::sedov(s, SchemeParams{});
+  for (std::size_t i = 0; i < pb.store.count; ++i) {
+    pb.store.vx[i] = 1.0;
+    pb.store.vy[i] = 0.5;
+  }
+  const RowCheck c = check_rows(pb, 10.0, 50);
+  std::printf("uniform motion, %zu particles: %lld steps, %lld rebuilds\n", pb.store.count,
+              static_cast<long long>(c.steps), static_cast<long long>(c.rebuilds));
+  EXPECT_EQ(c.missing, 0u);
+  EXPECT_EQ(c.rebuilds, 1);
+}
 
 // Measured at 2,900 particles to t = 0.1 (139 steps): 1 rebuild forced by h with the default
 // horizon of 4 steps, 27 without it (of 31 and 41 rebuilds in all).
