@@ -2,7 +2,7 @@
 // (bench_sph --table [--quick] [--only sod|sedov] [--repeat N] [--csv FILE]):
 // Sod in a 2D strip (720 and 1440 particles along the tube and coarser), the cylindrical Sedov
 // blast (gamma = 1.4, E = 1, rho0 = 1, t = 0.1) at up to 10,000 particles, each on 1 and 2
-// threads. The two thread counts must give the same state hash (printed); the time per
+// threads, and gamma = 3 at the same three spacings on 2 threads. The two thread counts must give the same state hash (printed); the time per
 // particle-step is the stepping wall time over (gas particles x steps), and beside it the
 // process CPU time (all threads) over the same, which a loaded machine inflates less. With
 // --repeat N each row is run N times and the fastest run is reported; every rerun must give the
@@ -170,7 +170,7 @@ int sph_table_main(int argc, char** argv) {
     for (int n : sedov_n)
       for (int t : {1, 2}) emit(best_of([&] { return run_sedov(n, t, 1.4); }));
   if (!quick && (only.empty() || only == "sedov"))
-    emit(best_of([&] { return run_sedov(93, 2, 3.0); }));
+    for (int n : sedov_n) emit(best_of([&] { return run_sedov(n, 2, 3.0); }));
   std::printf(
       "columns: sod: L1alt = particle-mean L1, x1 = density overshoot, x2 = velocity "
       "overshoot (relative to the post-shock state, cross-section means), x3 = largest "
