@@ -121,54 +121,61 @@ void GasDynamics::predict(double dt_s, bool zero_external) {
 
 // A pair's separation has changed since the build by at most |D_a - D_b|, D the displacements
 // (an image's is its source's, mirrored across a wall), and |D_a - D_b| <= 2 max_k |D_k - c|
-// for any vector c. c = 0 gives the plain Verlet bound 2 max |D|. c = the centre of the box
-// around all D is the bound for gas in bulk motion: a tube whose shocked gas has moved by L and
-// whose unshocked gas is at rest has max |D - c| = L/2, so its lists last twice as long. Mirrored
-// displacements enter only for particles within the largest reach of a wall: any other's image
-// is farther than every reach from every real particle, so it pairs with none. Both bounds are
-// exact reductions (max, min), so the result does not depend on the threads.
+// for any vector c. c = 0 gives the plain Verlet bound 2 max |D|; c = the centre of the box
+// around all D gives 2 x the box's half-diagonal, the bound for gas in bulk motion: a tube whose
+// shocked gas has moved by L and whose unshocked gas is at rest has a box L long and thin, so its
+// lists last twice as long. The smaller of the two is taken. Mirrored displacements enter only
+// for particles within the largest reach of a wall: any other's image is farther than every
+// reach from every real particle, so it pairs with none. One pass of exact reductions (max,
+// min) in fixed chunks, so the result does not depend on the threads.
 double GasDynamics::pair_drift_bound() const {
   const std::size_t n = s_.count;
-  struct Mirror {
-    bool lo, hi;
-    double lo_m, hi_m;
+  if (n == 0) return 0.0;
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  struct Box {
+    double r2 = 0.0, x_lo = kInf, x_hi = -kInf, y_lo = kInf, y_hi = -kInf;
+    void add(double dx, double dy) {
+      r2 = std::max(r2, dx * dx + dy * dy);
+      x_lo = std::min(x_lo, dx);
+      x_hi = std::max(x_hi, dx);
+      y_lo = std::min(y_lo, dy);
+      y_hi = std::max(y_hi, dy);
+    }
   };
-  auto mirror_of = [&](const AxisBoundary& ab) {
-    const bool w = ab.kind == BoundaryKind::walls;
-    return Mirror{w, w, ab.lo_m, ab.hi_m};
-  };
-  const Mirror mx = mirror_of(bounds_.x), my = mirror_of(bounds_.y);
+  const AxisBoundary &bx = bounds_.x, &by = bounds_.y;
+  const bool wx = bx.kind == BoundaryKind::walls, wy = by.kind == BoundaryKind::walls;
   const double near = reach_max_;
-  // Calls f(dx, dy) for particle i's displacement and for each mirrored one that can matter.
-  auto visit = [&](std::size_t i, auto&& f) {
-    const double dx = s_.x[i] - x_build_[i], dy = s_.y[i] - y_build_[i];
-    f(dx, dy);
-    const bool nx = (mx.lo && s_.x[i] - mx.lo_m < near) || (mx.hi && mx.hi_m - s_.x[i] < near);
-    const bool ny = (my.lo && s_.y[i] - my.lo_m < near) || (my.hi && my.hi_m - s_.y[i] < near);
-    if (nx) f(-dx, dy);
-    if (ny) f(dx, -dy);
-    if (nx && ny) f(-dx, -dy);
-  };
-  auto reduce = [&](auto&& value) {
-    return rb::ordered_max(
-        n,
-        [&](std::size_t b, std::size_t e) {
-          double m = -std::numeric_limits<double>::infinity();
-          for (std::size_t i = b; i < e; ++i)
-            visit(i, [&](double dx, double dy) { m = std::max(m, value(dx, dy)); });
-          return m;
-        },
-        0.0);
-  };
-  const double r2 = reduce([](double dx, double dy) { return dx * dx + dy * dy; });
-  const double x_hi = reduce([](double dx, double) { return dx; });
-  const double x_lo = -reduce([](double dx, double) { return -dx; });
-  const double y_hi = reduce([](double, double dy) { return dy; });
-  const double y_lo = -reduce([](double, double dy) { return -dy; });
-  const double cx = 0.5 * (x_lo + x_hi), cy = 0.5 * (y_lo + y_hi);
-  const double r2c =
-      reduce([&](double dx, double dy) { return (dx - cx) * (dx - cx) + (dy - cy) * (dy - cy); });
-  return 2.0 * std::sqrt(std::min(r2, r2c));
+  const std::size_t chunks = (n + rb::kReduceChunk - 1) / rb::kReduceChunk;
+  std::vector<Box> part(chunks);
+  rb::parallel_for(
+      chunks,
+      [&](std::size_t c0, std::size_t c1) {
+        for (std::size_t c = c0; c < c1; ++c) {
+          Box box;
+          const std::size_t e = std::min(n, (c + 1) * rb::kReduceChunk);
+          for (std::size_t i = c * rb::kReduceChunk; i < e; ++i) {
+            const double dx = s_.x[i] - x_build_[i], dy = s_.y[i] - y_build_[i];
+            box.add(dx, dy);
+            const bool nx = wx && (s_.x[i] - bx.lo_m < near || bx.hi_m - s_.x[i] < near);
+            const bool ny = wy && (s_.y[i] - by.lo_m < near || by.hi_m - s_.y[i] < near);
+            if (nx) box.add(-dx, dy);
+            if (ny) box.add(dx, -dy);
+            if (nx && ny) box.add(-dx, -dy);
+          }
+          part[c] = box;
+        }
+      },
+      1);
+  Box all;
+  for (const Box& p : part) {
+    all.r2 = std::max(all.r2, p.r2);
+    all.x_lo = std::min(all.x_lo, p.x_lo);
+    all.x_hi = std::max(all.x_hi, p.x_hi);
+    all.y_lo = std::min(all.y_lo, p.y_lo);
+    all.y_hi = std::max(all.y_hi, p.y_hi);
+  }
+  const double hx = 0.5 * (all.x_hi - all.x_lo), hy = 0.5 * (all.y_hi - all.y_lo);
+  return 2.0 * std::sqrt(std::min(all.r2, hx * hx + hy * hy));
 }
 
 void GasDynamics::update_neighbours() {
