@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <sstream>
 
@@ -164,6 +165,29 @@ SphModule::SphModule(const CaseNode& node, Scene& scene) : scene_(scene) {
       b->fail("x", "the " + setup_kind_ + " set-up defines its own boundaries; remove \"boundaries\"");
     pb.bounds.x = read_axis(*b, "x");
     pb.bounds.y = read_axis(*b, "y");
+    // Every particle inside the walls and the periodic box: one outside a periodic range would
+    // be wrapped onto the gas inside it, one beyond a wall would be mirrored into it.
+    for (const int axis : {0, 1}) {
+      const AxisBoundary& ab = axis == 0 ? pb.bounds.x : pb.bounds.y;
+      if (ab.kind == BoundaryKind::open) continue;
+      const std::vector<double>& q = axis == 0 ? pb.store.x : pb.store.y;
+      std::size_t outside = 0;
+      double q_lo = std::numeric_limits<double>::infinity(), q_hi = -q_lo;
+      for (std::size_t i = 0; i < pb.store.count; ++i) {
+        q_lo = std::min(q_lo, q[i]);
+        q_hi = std::max(q_hi, q[i]);
+        const bool in = ab.kind == BoundaryKind::periodic ? (q[i] >= ab.lo_m && q[i] < ab.hi_m)
+                                                          : (q[i] > ab.lo_m && q[i] < ab.hi_m);
+        if (!in) ++outside;
+      }
+      if (outside > 0) {
+        std::ostringstream m;
+        m << outside << " of the set-up's " << pb.store.count << " particles lie outside ["
+          << ab.lo_m << ", " << ab.hi_m << "] (they span " << (axis == 0 ? "x" : "y") << " = ["
+          << q_lo << ", " << q_hi << "] m); widen range_m to cover the set-up";
+        b->object(axis == 0 ? "x" : "y").fail("range_m", m.str());
+      }
+    }
   }
   if (pb.store.count > 50'000'000) su.fail("kind", "more than 50,000,000 particles");
 

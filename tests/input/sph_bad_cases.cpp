@@ -46,5 +46,13 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"unknown_kernel", "configs/sph-petn-vacuum.json",
                 {"modules.sph.scheme={\"kernel\": \"gaussian\"}"}, "modules.sph.scheme.kernel"},
         BadCase{"negative_radius", "configs/sph-petn-vacuum.json",
-                {"modules.sph.setup.radius_m=-1"}, "modules.sph.setup.radius_m"}),
+                {"modules.sph.setup.radius_m=-1"}, "modules.sph.setup.radius_m"},
+        // The charge is 1.65 mm across: walls or a periodic box narrower than that would mirror
+        // or wrap part of it onto the rest.
+        BadCase{"walls_cut_the_charge", "configs/sph-petn-vacuum.json",
+                {"modules.sph.boundaries={\"x\": {\"kind\": \"walls\", \"range_m\": [-0.5e-3, 0.5e-3]}}"},
+                "modules.sph.boundaries.x.range_m: "},
+        BadCase{"periodic_box_smaller_than_the_charge", "configs/sph-petn-vacuum.json",
+                {"modules.sph.boundaries={\"y\": {\"kind\": \"periodic\", \"range_m\": [-0.4e-3, 0.4e-3]}}"},
+                "particles lie outside [-0.0004, 0.0004]"}),
     [](const auto& info) { return info.param.name; });
