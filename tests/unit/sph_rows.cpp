@@ -27,12 +27,14 @@ SolverStats sedov_stats(double growth_steps) {
   return g->stats();
 }
 
-/// Steps the problem to t_end and counts the pairs the rows miss after every step.
+/// Steps the problem to t_end and counts the pairs the rows miss after every step (expected:
+/// none).
 struct RowCheck {
   std::int64_t steps = 0, rebuilds = 0;
   std::size_t missing = 0;
 };
-RowCheck check_rows(cases::Problem& pb, double t_end, std::int64_t max_steps = 100000) {
+RowCheck check_rows(const char* label, cases::Problem& pb, double t_end,
+                    std::int64_t max_steps = 100000) {
   auto g = cases::make_solver(pb);
   RowCheck c;
   c.missing = g->missing_pairs();
@@ -43,6 +45,10 @@ RowCheck check_rows(cases::Problem& pb, double t_end, std::int64_t max_steps = 1
     if (auto e = g->check_health()) ADD_FAILURE() << *e;
   }
   c.rebuilds = g->stats().rebuilds;
+  std::printf("%s, %zu particles: %lld steps, %lld rebuilds, %zu missing pairs\n", label,
+              pb.store.count, static_cast<long long>(c.steps), static_cast<long long>(c.rebuilds),
+              c.missing);
+  EXPECT_EQ(c.missing, 0u) << label;
   return c;
 }
 
@@ -81,34 +87,25 @@ TEST(SphRows, BruteForceCheckSeesAStaleRow) {
 
 TEST(SphRows, RowsStayCompleteInAShockTube) {
   cases::Problem pb = cases::shock_tube(small_tube(), tight());
-  const RowCheck c = check_rows(pb, 0.2);
-  std::printf("Sod, %zu particles: %lld steps, %lld rebuilds\n", pb.store.count,
-              static_cast<long long>(c.steps), static_cast<long long>(c.rebuilds));
-  EXPECT_EQ(c.missing, 0u);
+  check_rows("Sod", pb, 0.2);
 }
 
-// Gas streaming at Mach 3 into the right wall: the wall's mirror images move against their
-// sources, so their mirrored displacements must enter the bound.
+// Gas streaming at 3 m/s (Mach 2.5) into the right wall: the wall's mirror images move against
+// their sources, so their mirrored displacements must enter the bound.
 TEST(SphRows, RowsStayCompleteInGasStreamingIntoAWall) {
   cases::TubeSpec t = small_tube();
   t.left = {1.0, 3.0, 1.0};
   t.right = {1.0, 3.0, 1.0};
   t.x_hi = 0.3;
   cases::Problem pb = cases::shock_tube(t, tight());
-  const RowCheck c = check_rows(pb, 0.1);
-  std::printf("stream into a wall, %zu particles: %lld steps, %lld rebuilds\n", pb.store.count,
-              static_cast<long long>(c.steps), static_cast<long long>(c.rebuilds));
-  EXPECT_EQ(c.missing, 0u);
+  check_rows("stream into a wall", pb, 0.1);
 }
 
 TEST(SphRows, RowsStayCompleteInABlast) {
   cases::SedovSpec s;
   s.n_side = 30;
   cases::Problem pb = cases::sedov(s, tight());
-  const RowCheck c = check_rows(pb, 0.1);
-  std::printf("Sedov, %zu particles: %lld steps, %lld rebuilds\n", pb.store.count,
-              static_cast<long long>(c.steps), static_cast<long long>(c.rebuilds));
-  EXPECT_EQ(c.missing, 0u);
+  check_rows("Sedov", pb, 0.1);
 }
 
 // Uniform motion does not change any pair's separation: the rows built at the start serve
@@ -124,10 +121,7 @@ TEST(SphRows, GasInUniformMotionKeepsItsRows) {
     pb.store.vx[i] = 1.0;
     pb.store.vy[i] = 0.5;
   }
-  const RowCheck c = check_rows(pb, 10.0, 50);
-  std::printf("uniform motion, %zu particles: %lld steps, %lld rebuilds\n", pb.store.count,
-              static_cast<long long>(c.steps), static_cast<long long>(c.rebuilds));
-  EXPECT_EQ(c.missing, 0u);
+  const RowCheck c = check_rows("uniform motion", pb, 10.0, 50);
   EXPECT_EQ(c.rebuilds, 1);
 }
 
