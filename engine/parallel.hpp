@@ -4,6 +4,7 @@
 // result is bit-identical whatever the number of threads or the scheduling.
 #include <algorithm>
 #include <cstddef>
+#include <type_traits>
 #include <vector>
 
 #include <tbb/blocked_range.h>
@@ -48,11 +49,13 @@ void parallel_for_balanced(std::size_t n, Body&& body, std::size_t grain = 256) 
       tbb::simple_partitioner());
 }
 
-/// chunk(begin, end) for each fixed chunk of kReduceChunk items, in chunk order.
+/// chunk(begin, end) for each fixed chunk of kReduceChunk items, in chunk order (any
+/// default-constructible result: a double, or a struct of several reduced quantities).
 template <class Chunk>
-std::vector<double> chunk_results(std::size_t n, Chunk&& chunk) {
+auto chunk_results(std::size_t n, Chunk&& chunk) {
+  using Result = std::decay_t<std::invoke_result_t<Chunk&, std::size_t, std::size_t>>;
   const std::size_t chunks = (n + kReduceChunk - 1) / kReduceChunk;
-  std::vector<double> part(chunks);
+  std::vector<Result> part(chunks);
   if (chunks == 1) {
     part[0] = chunk(std::size_t{0}, n);
     return part;

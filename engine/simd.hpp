@@ -104,10 +104,6 @@ inline void gather4(const Pack* base, const std::uint32_t* idx, std::size_t firs
 using D8 = double __attribute__((vector_size(64)));
 using I8 = std::int64_t __attribute__((vector_size(64)));
 
-inline D8 splat8(double v) {
-  return D8{v, v, v, v, v, v, v, v};
-}
-
 inline D8 sqrt(D8 v) {
 #if defined(__AVX512F__)
   return __builtin_ia32_sqrtpd512_mask(v, D8{}, static_cast<__mmask8>(-1),

@@ -145,27 +145,19 @@ double GasDynamics::pair_drift_bound() const {
   const AxisBoundary &bx = bounds_.x, &by = bounds_.y;
   const bool wx = bx.kind == BoundaryKind::walls, wy = by.kind == BoundaryKind::walls;
   const double near = reach_max_;
-  const std::size_t chunks = (n + rb::kReduceChunk - 1) / rb::kReduceChunk;
-  std::vector<Box> part(chunks);
-  rb::parallel_for(
-      chunks,
-      [&](std::size_t c0, std::size_t c1) {
-        for (std::size_t c = c0; c < c1; ++c) {
-          Box box;
-          const std::size_t e = std::min(n, (c + 1) * rb::kReduceChunk);
-          for (std::size_t i = c * rb::kReduceChunk; i < e; ++i) {
-            const double dx = s_.x[i] - x_build_[i], dy = s_.y[i] - y_build_[i];
-            box.add(dx, dy);
-            const bool nx = wx && (s_.x[i] - bx.lo_m < near || bx.hi_m - s_.x[i] < near);
-            const bool ny = wy && (s_.y[i] - by.lo_m < near || by.hi_m - s_.y[i] < near);
-            if (nx) box.add(-dx, dy);
-            if (ny) box.add(dx, -dy);
-            if (nx && ny) box.add(-dx, -dy);
-          }
-          part[c] = box;
-        }
-      },
-      1);
+  const std::vector<Box> part = rb::chunk_results(n, [&](std::size_t b, std::size_t e) {
+    Box box;
+    for (std::size_t i = b; i < e; ++i) {
+      const double dx = s_.x[i] - x_build_[i], dy = s_.y[i] - y_build_[i];
+      box.add(dx, dy);
+      const bool nx = wx && (s_.x[i] - bx.lo_m < near || bx.hi_m - s_.x[i] < near);
+      const bool ny = wy && (s_.y[i] - by.lo_m < near || by.hi_m - s_.y[i] < near);
+      if (nx) box.add(-dx, dy);
+      if (ny) box.add(dx, -dy);
+      if (nx && ny) box.add(-dx, -dy);
+    }
+    return box;
+  });
   Box all;
   for (const Box& p : part) {
     all.r2 = std::max(all.r2, p.r2);
