@@ -52,8 +52,7 @@ void GasDynamics::initialise() {
   for (std::size_t i = 0; i < s_.count; ++i) {
     hmax0 = std::max(hmax0, s_.h[i]);
     s_.alpha[i] = params_.viscosity_switch ? params_.alpha_initial : params_.alpha_max;
-    s_.ax[i] = s_.ay[i] = s_.du[i] = 0.0;
-    s_.fx_ext[i] = s_.fy_ext[i] = 0.0;
+    s_.ax[i] = s_.ay[i] = s_.du[i] = 0.0;  // (fx_ext, fy_ext are the caller's: kept)
     s_.div_v[i] = s_.curl_v[i] = 0.0;
   }
   h_max_ = std::isfinite(params_.h_max_m) ? params_.h_max_m : 20.0 * hmax0;

@@ -122,7 +122,9 @@ class GasDynamics {
  public:
   GasDynamics(GasStore& store, std::vector<Eos> eos, SchemeParams params, Boundaries bounds);
 
-  /// Neighbours, densities, pressures and forces at the initial state.
+  /// Neighbours, densities, pressures and forces at the initial state. External forces already
+  /// in the store's fx_ext / fy_ext (a coupling's forces at t = 0) are part of the initial
+  /// acceleration, so the first half kick carries them as every later one does.
   void initialise();
 
   // The stages of one step (the module attaches them to the engine's stages).
