@@ -18,7 +18,6 @@
 #include <string>
 #include <vector>
 
-#include "bench/core_probe.hpp"
 #include "modules/sph/cases.hpp"
 #include "modules/sph/diagnostics.hpp"
 #include "modules/sph/exact/riemann.hpp"
@@ -43,9 +42,6 @@ struct Row {
   // pass (the rest: integration, step size, images, health checks), and the rebuild count.
   double ns_rebuild = 0, ns_density = 0, ns_force = 0;
   std::int64_t rebuilds = 0;
-  // Slowest over fastest CPU throughput, measured just before the row (core_probe.hpp): below
-  // about 0.9 the two-thread figure is capped by a CPU the host shares.
-  double core_ratio = 1;
 };
 
 // Runs the problem to t_end on the given number of threads and fills the row's cost fields
@@ -131,15 +127,14 @@ int sph_table_main(int argc, char** argv) {
   const std::vector<int> sod_n =
       quick ? std::vector<int>{180, 360} : std::vector<int>{180, 360, 720, 1440};
   const std::vector<int> sedov_n = quick ? std::vector<int>{50} : std::vector<int>{50, 71, 93};
-  std::printf("%-9s %6s %9s %3s %6s %9s %10s %10s %9s %9s %9s %9s %9s %5s %7s %7s %7s %5s %5s %s\n",
+  std::printf("%-9s %6s %9s %3s %6s %9s %10s %10s %9s %9s %9s %9s %9s %5s %7s %7s %7s %5s %s\n",
               "case", "res", "particles", "thr", "steps", "wall_s", "ns/p-step", "cpu-ns/p-s",
               "L1rho", "L1alt", "x1", "x2", "x3", "nbrs", "ns:nbr", "ns:rho", "ns:frc", "rebld",
-              "core", "hash");
+              "hash");
   bool reruns_differ = false;
   // The fastest of `repeat` runs of a row (this machine's speed drifts between runs); every
   // rerun must reproduce the first run's state hash.
   auto best_of = [&](auto&& run) {
-    const double core_ratio = rb::bench::slowest_to_fastest(rb::bench::core_rates());
     Row best = run();
     for (int k = 1; k < repeat; ++k) {
       const Row r = run();
@@ -152,18 +147,17 @@ int sph_table_main(int argc, char** argv) {
       }
       if (r.wall_s < best.wall_s) best = r;
     }
-    best.core_ratio = core_ratio;
     return best;
   };
   auto emit = [&](const Row& r) {
     rows.push_back(r);
     std::printf(
         "%-9s %6d %9zu %3d %6lld %9.3f %10.1f %10.1f %9.5f %9.5f %9.4f %9.4f %9.4f "
-        "%5.1f %7.1f %7.1f %7.1f %5lld %5.2f %016llx\n",
+        "%5.1f %7.1f %7.1f %7.1f %5lld %016llx\n",
         r.name.c_str(), r.resolution, r.particles, r.threads, static_cast<long long>(r.steps),
         r.wall_s, r.ns_per_particle_step, r.cpu_ns_per_particle_step, r.l1, r.l1_particle, r.extra1,
         r.extra2, r.extra3, r.neighbours, r.ns_rebuild, r.ns_density, r.ns_force,
-        static_cast<long long>(r.rebuilds), r.core_ratio, static_cast<unsigned long long>(r.hash));
+        static_cast<long long>(r.rebuilds), static_cast<unsigned long long>(r.hash));
     if (r.name.rfind("sedov", 0) == 0)
       std::printf("          viscous share of d2I/dt2 %.4f, shell radius spread %.4f R\n",
                   r.viscous_share, r.shell_spread);
@@ -185,22 +179,21 @@ int sph_table_main(int argc, char** argv) {
       "L1alt = radial-profile L1, x1 = peak density of the binned profile, x2 = R_moment / "
       "R_exact - 1, x3 = R_front (half peak) / R_exact - 1; ns:nbr, ns:rho, ns:frc = wall "
       "ns per particle-step in neighbour rebuilds, the density/h solve and the force pass; "
-      "rebld = rebuilds; core = slowest / fastest CPU throughput just before the row "
-      "(bench/core_probe.hpp; it caps the two-thread speed-up at 1 + core)\n");
+      "rebld = rebuilds\n");
   if (FILE* f = std::fopen(csv.c_str(), "w")) {
     std::fprintf(f,
                  "case,resolution,particles,threads,steps,wall_s,ns_per_particle_step,"
                  "cpu_ns_per_particle_step,l1_rho,l1_alt,x1,x2,x3,neighbours,ns_rebuild,"
-                 "ns_density,ns_force,rebuilds,viscous_share,shell_spread,core_ratio\n");
+                 "ns_density,ns_force,rebuilds,viscous_share,shell_spread\n");
     for (const Row& r : rows)
-      std::fprintf(
-          f,
-          "%s,%d,%zu,%d,%lld,%.6f,%.3f,%.3f,%.6g,%.6g,%.6g,%.6g,%.6g,%.2f,%.2f,%.2f,%.2f,%"
-          "lld,%.6g,%.6g,%.3f\n",
-          r.name.c_str(), r.resolution, r.particles, r.threads, static_cast<long long>(r.steps),
-          r.wall_s, r.ns_per_particle_step, r.cpu_ns_per_particle_step, r.l1, r.l1_particle,
-          r.extra1, r.extra2, r.extra3, r.neighbours, r.ns_rebuild, r.ns_density, r.ns_force,
-          static_cast<long long>(r.rebuilds), r.viscous_share, r.shell_spread, r.core_ratio);
+      std::fprintf(f,
+                   "%s,%d,%zu,%d,%lld,%.6f,%.3f,%.3f,%.6g,%.6g,%.6g,%.6g,%.6g,%.2f,%.2f,%.2f,%.2f,%"
+                   "lld,%.6g,%.6g\n",
+                   r.name.c_str(), r.resolution, r.particles, r.threads,
+                   static_cast<long long>(r.steps), r.wall_s, r.ns_per_particle_step,
+                   r.cpu_ns_per_particle_step, r.l1, r.l1_particle, r.extra1, r.extra2, r.extra3,
+                   r.neighbours, r.ns_rebuild, r.ns_density, r.ns_force,
+                   static_cast<long long>(r.rebuilds), r.viscous_share, r.shell_spread);
     std::fclose(f);
     std::printf("wrote %s\n", csv.c_str());
   }
