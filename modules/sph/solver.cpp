@@ -75,6 +75,7 @@ void GasDynamics::initialise() {
 
 void GasDynamics::predict(double dt_s, bool zero_external) {
   dt_ = dt_s;
+  pairs_valid_ = false;
   const double half = 0.5 * dt_s;
   rb::parallel_for(s_.count, [&](std::size_t b, std::size_t e) {
     for (std::size_t i = b; i < e; ++i) {
@@ -297,6 +298,7 @@ void GasDynamics::set_image_identity() {
 
 void GasDynamics::rebuild() {
   ++stats_.rebuilds;
+  pairs_valid_ = false;
   const double t_start = now_s();
   // Periodic axes: bring particles back into the box (only here, so displacements between
   // rebuilds stay continuous).
@@ -367,6 +369,8 @@ constexpr double kFar = 1.0e100;
 /// The density loop keeps the candidates within 2 h (1 + kCoverGrowth) of its first h, so that
 /// Newton steps that grow h by less than this need no new pass over the row.
 constexpr double kCoverGrowth = 0.05;
+/// Growth of a neighbour's h during the density pass that the force pass's pairs allow for.
+constexpr double kPairGrowth = 1.05;
 
 // The loops take their rows in chunks of GasDynamics::kLanes = 8 neighbours, neighbour k in
 // lane k mod 8. A chunk is one eight-lane vector with AVX-512, else two four-lane vectors (lanes
@@ -468,19 +472,22 @@ void GasDynamics::density_pass(bool& need_rebuild) {
   dpack_.resize(nt + 1);
   rb::parallel_for(n, [&](std::size_t b, std::size_t e) {
     for (std::size_t j = b; j < e; ++j)
-      dpack_[j] = {s_.x[j], s_.y[j], s_.m[j], 0.0, s_.vx[j], s_.vy[j], s_.ax[j], s_.ay[j]};
+      dpack_[j] = {s_.x[j], s_.y[j], s_.m[j], s_.h[j], s_.vx[j], s_.vy[j], s_.ax[j], s_.ay[j]};
   });
   // Images: their refreshed kinematics, the source's mass and mirrored acceleration.
   rb::parallel_for(images_.size(), [&](std::size_t b, std::size_t e) {
     for (std::size_t k = b; k < e; ++k) {
       const Image& im = images_[k];
       const std::size_t g = n + k, i = im.source;
-      dpack_[g] = {s_.x[g],  s_.y[g],  s_.m[i],          0.0,
+      dpack_[g] = {s_.x[g],  s_.y[g],  s_.m[i],          s_.h[i],
                    s_.vx[g], s_.vy[g], im.sx * s_.ax[i], im.sy * s_.ay[i]};
     }
   });
   dpack_[nt] = {kFar, kFar, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
   const DensityPack* dp = dpack_.data();
+  pairs_.resize(rows_.rows().item.size());
+  pairs_len_.resize(n);
+  std::uint32_t* pair_out = pairs_.data();
   const std::uint32_t* nbr = rows_.rows().item.data();
   const std::uint32_t* row_offset = rows_.rows().offset.data();
   const double w0 = K::w(0.0);
@@ -489,11 +496,13 @@ void GasDynamics::density_pass(bool& need_rebuild) {
   rb::parallel_for_balanced(
       n,
       [&](std::size_t b, std::size_t e) {
-        // The row's candidates within the cover radius 2 h_c (h_c >= every h swept), as contiguous
-        // lanes: index, separation, distance and mass, padded with the dummy (r = kFar, m = 0).
-        // The sweeps and the gradient sums need no other candidate (W = 0 beyond 2h), so the Newton
-        // iteration reads them without a gather or a square root.
-        std::vector<std::uint32_t> act;
+        // The row's candidates within the cover radius 2 h_c (h_c >= every h swept) or within
+        // 2 kPairGrowth h_b0 of the neighbour's own starting h, as contiguous lanes: index,
+        // separation, distance and mass, padded with the dummy (r = kFar, m = 0). The sweeps and
+        // the gradient sums need no other candidate (W = 0 beyond 2h; the candidates kept for
+        // their own h add exact zeros), so the Newton iteration reads them without a gather or a
+        // square root. The indices are written to the particle's slot of the rows: the same
+        // list serves the force pass, which needs every b within 2 max(h_a, h_b) (pairs_).
         std::vector<double> adx, ady, ar, am;
         for (std::size_t i = b; i < e; ++i) {
           const DensityPack& me = dp[i];
@@ -501,8 +510,10 @@ void GasDynamics::density_pass(bool& need_rebuild) {
           const double axi = me.ax, ayi = me.ay, mi = me.m;
           const std::uint32_t k0 = row_offset[i], k1 = row_offset[i + 1];
           const std::size_t room = k1 - k0 + 2 * kLanes;
-          if (act.size() < room) {
-            act.resize(room);
+          // The candidates' indices go to the particle's slot of the rows, where the force
+          // pass finds them.
+          std::uint32_t* const act = pair_out + k0;
+          if (adx.size() < room) {
             adx.resize(room);
             ady.resize(room);
             ar.resize(room);
@@ -512,21 +523,23 @@ void GasDynamics::density_pass(bool& need_rebuild) {
           double h_cover = 0.0;
           auto cover = [&](double h) {
             h_cover = h * (1.0 + kCoverGrowth);
-            const double lim2 = kSupport * kSupport * h_cover * h_cover;
             na = 0;
             for (std::uint32_t k = k0; k < k1; k += kWidth) {
-              V ox, oy, om, unused;
-              gather(dp, nbr + k, 0, ox, oy, om, unused);
+              V ox, oy, om, oh;
+              gather(dp, nbr + k, 0, ox, oy, om, oh);
               const V dx = xi - ox, dy = yi - oy;
               const V r2 = dx * dx + dy * dy;
-              const auto in = r2 < lim2;
+              // Within 2 h_cover for the sums; within 2 kPairGrowth h_b0 for the force pass.
+              const V hp = simd::max(splat(h_cover), kPairGrowth * oh);
+              const auto in = r2 < (kSupport * kSupport) * (hp * hp);
               simd::compress(in, dx, adx.data() + na);
               simd::compress(in, dy, ady.data() + na);
               simd::compress(in, simd::sqrt(r2), ar.data() + na);
               simd::compress(in, om, am.data() + na);
-              na += simd::compress(in, nbr + k, act.data() + na);
+              na += simd::compress(in, nbr + k, act + na);
             }
-            // Pad to whole chunks with the dummy (whole-vector stores; the arrays have room).
+            // Pad to whole chunks with the dummy (whole-vector stores; the arrays have room; the
+            // indices only up to the next whole chunk, which the row's slot holds).
             for (unsigned part = 0; part < kParts; ++part) {
               const std::uint32_t c = na + part * kWidth;
               simd::store(adx.data() + c, V{});
@@ -534,8 +547,8 @@ void GasDynamics::density_pass(bool& need_rebuild) {
               simd::store(am.data() + c, V{});
               simd::store(ar.data() + c, splat(kFar));
             }
-            for (unsigned l = 0; l < kLanes; ++l) act[na + l] = dummy;
-            na = (na + kLanes - 1) / kLanes * kLanes;
+            while (na % kLanes) act[na++] = dummy;
+            pairs_len_[i] = na;
           };
           // rho(h) and d rho / dh: rho = sigma/h^2 sum m w,
           // d rho / dh = -sigma/h^3 sum m (2 w + q w').
@@ -608,7 +621,7 @@ void GasDynamics::density_pass(bool& need_rebuild) {
             for (unsigned part = 0; part < kParts; ++part) {
               const std::uint32_t k = k0c + part * kWidth;
               V ovx, ovy, oax, oay;
-              gather(dp, act.data() + k, 4, ovx, ovy, oax, oay);
+              gather(dp, act + k, 4, ovx, ovy, oax, oay);
               const V dx = simd::load<V>(adx.data() + k), dy = simd::load<V>(ady.data() + k);
               const V r = simd::load<V>(ar.data() + k), om = simd::load<V>(am.data() + k);
               cnt += static_cast<unsigned>(__builtin_popcount(simd::bits(r < support)));
@@ -741,7 +754,9 @@ void GasDynamics::density_pass(bool& need_rebuild) {
         }
       },
       256);
+  bool pairs_ok = true;
   for (std::size_t i = 0; i < n; ++i) {
+    if (s_.h[i] > kPairGrowth * dpack_[i].h0) pairs_ok = false;
     if (state[i] & 1) need_rebuild = true;
     stats_.density_passes += passes[i];
     if (state[i] & 2) ++stats_.h_not_converged;
@@ -750,6 +765,7 @@ void GasDynamics::density_pass(bool& need_rebuild) {
     if (blend_[i] > 0.0) ++stats_.iad_blended;
     stats_.iad_ratio_min = std::min(stats_.iad_ratio_min, scratch_ratio_[i]);
   }
+  pairs_valid_ = pairs_ok;
 }
 
 // Pair forces (P12 Eqs. 35, 37 with grad-h; AV and conductivity as in Phantom Eqs. 39-43),
@@ -815,15 +831,22 @@ void GasDynamics::force_pass() {
   const std::uint32_t* row_offset = rows_.rows().offset.data();
   const std::uint32_t dummy = static_cast<std::uint32_t>(nt);
   constexpr double kSupport2 = kSupport * kSupport;
+  const bool pairs_valid = pairs_valid_;
+  const std::uint32_t* pair_rows = pairs_.data();
+  const std::uint32_t* pair_len = pairs_len_.data();
+  if (!pairs_valid) ++stats_.force_row_filters;
   rb::parallel_for_balanced(
       n,
       [&](std::size_t b0, std::size_t e0) {
         // Two particles at a time: their chunks are independent chains of dependent operations
         // (square root, division, kernel), so interleaving them lets the processor overlap one
         // particle's latency with the other's work. Each particle's sums are the same as alone.
+        // Each particle's pairs come from the density pass (pairs_), or, if some h outgrew
+        // them there, from its row filtered here to r < 2 max(h_a, h_b) (the row also holds the
+        // skin's candidates). Either list holds every pair within either support, so a pair
+        // that interacts is evaluated from both ends; a listed pair beyond both supports adds
+        // exact zeros (W = F = 0 there, and v_sig is masked).
         std::vector<std::uint32_t> act_a, act_b;  // interacting neighbours, padded to whole lanes
-        // Keep the pairs within either support, r < 2 max(h_a, h_b) (the row also holds the
-        // skin's candidates): the same test from both ends of a pair, so the two rows agree.
         auto compact = [&](std::size_t i, std::vector<std::uint32_t>& act) {
           act.resize(row_offset[i + 1] - row_offset[i] + kLanes);
           std::uint32_t na = 0;
@@ -909,17 +932,28 @@ void GasDynamics::force_pass() {
           s_.du[i] = total(S.du);
           vsig_[i] = std::max(A.cs, total_max(S.vs));
         };
+        // The density pass's pairs if they are complete, else the row filtered here.
+        auto pairs_of = [&](std::size_t i, std::vector<std::uint32_t>& act, std::uint32_t& na) {
+          if (pairs_valid) {
+            na = pair_len[i];
+            return pair_rows + row_offset[i];
+          }
+          na = compact(i, act);
+          return static_cast<const std::uint32_t*>(act.data());
+        };
         for (std::size_t i = b0; i < e0; i += 2) {
           const bool two = i + 1 < e0;
-          const std::uint32_t na_a = compact(i, act_a), na_b = two ? compact(i + 1, act_b) : 0;
+          std::uint32_t na_a = 0, na_b = 0;
+          const std::uint32_t* pa = pairs_of(i, act_a, na_a);
+          const std::uint32_t* pb = two ? pairs_of(i + 1, act_b, na_b) : pa;
           const ForcePack& A = fp[i];
           const ForcePack& B = fp[two ? i + 1 : i];
           Sums sa, sb;
           const std::uint32_t n_max = std::max(na_a, na_b);
           for (std::uint32_t k = 0; k < n_max; k += kLanes)
             for (unsigned part = 0; part < kParts; ++part) {
-              if (k < na_a) chunk(A, act_a.data() + k + part * kWidth, sa, part);
-              if (k < na_b) chunk(B, act_b.data() + k + part * kWidth, sb, part);
+              if (k < na_a) chunk(A, pa + k + part * kWidth, sa, part);
+              if (k < na_b) chunk(B, pb + k + part * kWidth, sb, part);
             }
           finish(i, sa);
           if (two) finish(i + 1, sb);
@@ -1051,8 +1085,11 @@ std::size_t GasDynamics::missing_pairs() const {
           const double dx = s_.x[a] - bx, dy = s_.y[a] - by;
           if (dx * dx + dy * dy >= reach * reach) continue;
           bool found = false;
-          for (std::uint32_t k = rows.offset[a]; k < rows.offset[a + 1] && !found; ++k) {
-            const std::uint32_t g = rows.item[k];
+          const std::uint32_t end =
+              pairs_valid_ ? rows.offset[a] + pairs_len_[a] : rows.offset[a + 1];
+          const std::uint32_t* items = pairs_valid_ ? pairs_.data() : rows.item.data();
+          for (std::uint32_t k = rows.offset[a]; k < end && !found; ++k) {
+            const std::uint32_t g = items[k];
             if (g < n) {
               found = identity && g == j;
             } else if (g - n < images_.size()) {

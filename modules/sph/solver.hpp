@@ -110,6 +110,8 @@ struct SolverStats {
   std::int64_t h_capped = 0;         ///< particle-steps with h at h_max
   std::int64_t omega_floored = 0;    ///< particle-steps with Omega < 0.2 (floored)
   std::int64_t wall_reflections = 0; ///< particles that crossed a wall and were reflected
+  std::int64_t force_row_filters = 0;  ///< force passes that filtered the rows themselves (an
+                                       ///< h grew by more than 5 % in the density pass)
   std::int64_t iad_blended = 0;      ///< particle-steps with a kernel-gradient share f > 0
   double iad_ratio_min = 1.0;        ///< smallest eigenvalue ratio of the IAD matrix seen
   double mean_neighbours = 0.0;      ///< mean count within 2 h_i at the last step
@@ -157,7 +159,9 @@ class GasDynamics {
   /// Pairs the current rows miss, by brute force (O(N^2), for tests): every real particle a and
   /// every real particle or image b' of one (its periodic copies one period away and its
   /// mirrors in the walls, on either axis and both) with |x_a - x_b'| < 2 max(h_a, h_b) must
-  /// be in a's row, as b or as an image of b with the same transform.
+  /// be in a's row, as b or as an image of b with the same transform. While the last force
+  /// pass used the density pass's pair lists (stats().force_row_filters did not grow), the
+  /// pairs must be in those lists, a subset of the rows.
   std::size_t missing_pairs() const;
 
   const SolverStats& stats() const { return stats_; }
@@ -209,7 +213,7 @@ class GasDynamics {
   // neighbour instead of one per field), refreshed before the loop.
   // Fields come in groups of four or eight that the lane loops load and transpose together.
   struct alignas(64) DensityPack {
-    double x, y, m, pad, vx, vy, ax, ay;
+    double x, y, m, h0, vx, vy, ax, ay;  ///< h0: h as the pass starts (the source's, for images)
   };
   // With the kernel gradient p_term is P / (Omega rho^2) and c00..c11 are 0. With IAD,
   // c00..c11 hold (1 - f) P / rho^2 C and p_term the kernel-gradient share f P / (Omega rho^2).
@@ -222,6 +226,14 @@ class GasDynamics {
     double x, y, inv_h, pad;
   };
   std::vector<DensityPack> dpack_;
+  // The force pass's pairs, found by the density pass while it packs each row: the candidates
+  // b of real particle a with r_ab < 2 max(h_cover_a, kPairGrowth h_b0), h_b0 the h of b as the
+  // pass starts, stored in a's own slot of the rows and padded to whole lanes. They include
+  // every pair within 2 max(h_a, h_b) of the final h as long as no h grew beyond kPairGrowth
+  // times its start during the pass (pairs_valid_; else the force pass filters the rows
+  // itself). Extra pairs add exact zeros.
+  std::vector<std::uint32_t> pairs_, pairs_len_;
+  bool pairs_valid_ = false;
   std::vector<ReachPack> rpack_;
   std::vector<ForcePack> fpack_;
   // Per-particle integrator state.

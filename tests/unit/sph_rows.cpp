@@ -30,7 +30,7 @@ SolverStats sedov_stats(double growth_steps) {
 /// Steps the problem to t_end and counts the pairs the rows miss after every step (expected:
 /// none).
 struct RowCheck {
-  std::int64_t steps = 0, rebuilds = 0;
+  std::int64_t steps = 0, rebuilds = 0, row_filters = 0;
   std::size_t missing = 0;
 };
 RowCheck check_rows(const char* label, cases::Problem& pb, double t_end,
@@ -45,9 +45,12 @@ RowCheck check_rows(const char* label, cases::Problem& pb, double t_end,
     if (auto e = g->check_health()) ADD_FAILURE() << *e;
   }
   c.rebuilds = g->stats().rebuilds;
-  std::printf("%s, %zu particles: %lld steps, %lld rebuilds, %zu missing pairs\n", label,
-              pb.store.count, static_cast<long long>(c.steps), static_cast<long long>(c.rebuilds),
-              c.missing);
+  c.row_filters = g->stats().force_row_filters;
+  std::printf(
+      "%s, %zu particles: %lld steps, %lld rebuilds, %lld force passes on filtered rows, %zu "
+      "missing pairs\n",
+      label, pb.store.count, static_cast<long long>(c.steps), static_cast<long long>(c.rebuilds),
+      static_cast<long long>(c.row_filters), c.missing);
   EXPECT_EQ(c.missing, 0u) << label;
   return c;
 }
@@ -83,6 +86,25 @@ TEST(SphRows, BruteForceCheckSeesAStaleRow) {
   // Carry one particle three smoothing lengths away behind the rows' back.
   g->store().x[7] += 3.0 * g->store().h[7];
   EXPECT_GT(g->missing_pairs(), 0u);
+}
+
+// The force pass takes its pairs from the density pass, which keeps every candidate within
+// 2 max(h_a, 1.05 h_b) of the h each particle starts the pass with. Here every h starts 40 %
+// short, so the h solve grows them past that margin, and across the tube's contact the
+// low-density side's h (2.8 times the other's) then reaches pairs that the dense side's lists
+// lack: the force pass must notice and filter the rows itself.
+TEST(SphRows, ForcePassFiltersTheRowsWhenHOutgrowsTheDensityPassPairs) {
+  cases::Problem pb = cases::shock_tube(small_tube(), SchemeParams{});
+  auto g = cases::make_solver(pb);
+  EXPECT_EQ(g->stats().force_row_filters, 0);
+  EXPECT_EQ(g->missing_pairs(), 0u);
+  g->step(g->critical_dt_s());
+  EXPECT_EQ(g->stats().force_row_filters, 0);
+  for (std::size_t i = 0; i < g->store().count; ++i) g->store().h[i] *= 0.6;
+  g->step(g->critical_dt_s());
+  EXPECT_EQ(g->stats().force_row_filters, 1);
+  EXPECT_EQ(g->missing_pairs(), 0u);
+  if (auto e = g->check_health()) ADD_FAILURE() << *e;
 }
 
 TEST(SphRows, RowsStayCompleteInAShockTube) {
