@@ -134,8 +134,8 @@ TEST(SphRows, SharedListsAndFilteredRowsGiveTheSameForces) {
     a_diff = std::max(a_diff, std::hypot(s.ax[i] - ax[i], s.ay[i] - ay[i]));
     u_diff = std::max(u_diff, std::abs(s.du[i] - du[i]));
   }
-  std::printf("largest |a| %.3e, difference %.3e; largest |du/dt| %.3e, difference %.3e\n",
-              a_scale, a_diff, u_scale, u_diff);
+  std::printf("largest |a| %.3e, difference %.3e; largest |du/dt| %.3e, difference %.3e\n", a_scale,
+              a_diff, u_scale, u_diff);
   EXPECT_GT(a_scale, 0.0);
   EXPECT_LT(a_diff, 1e-12 * a_scale);
   EXPECT_LT(u_diff, 1e-12 * u_scale);
