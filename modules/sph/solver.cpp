@@ -218,11 +218,7 @@ void GasDynamics::make_images() {
     if (ab.kind == BoundaryKind::open) continue;
     const double len = ab.hi_m - ab.lo_m;
     const FaceReach f = face_reach(axis);
-    const double rmax = rb::ordered_max(n, [&](std::size_t b, std::size_t e) {
-      double m = 0.0;
-      for (std::size_t i = b; i < e; ++i) m = std::max(m, reach_of(i));
-      return m;
-    });
+    const double rmax = reach_max_;  // max over i of reach_of(i), set by rebuild()
     if (ab.kind == BoundaryKind::walls && std::max(f.lo, f.hi) >= len)
       throw std::runtime_error("sph: walls closer together than one neighbour layer");
     // A periodic axis narrower than the layer (a thin strip whose gas has expanded) needs
