@@ -207,12 +207,9 @@ void GasDynamics::make_images() {
     });
     return f;
   };
-  // Source kinematics of the images built so far, as transforms of real particles.
-  using Src = Image;
-  std::vector<Src>& all = image_work_;
-  all.clear();
-  for (std::size_t i = 0; i < n; ++i)
-    all.push_back({static_cast<std::uint32_t>(i), 1.0, 0.0, 1.0, 0.0});
+  // Images as transforms of real particles. Each bounded axis scans the real particles and then
+  // the images made so far (so a corner gets the image of an image), in fixed chunks whose
+  // results are joined in chunk order: the same list, in the same order, on any thread count.
   for (const int axis : {0, 1}) {
     const AxisBoundary& ab = axis == 0 ? bounds_.x : bounds_.y;
     if (ab.kind == BoundaryKind::open) continue;
@@ -226,39 +223,44 @@ void GasDynamics::make_images() {
     const int periods = ab.kind == BoundaryKind::periodic
                             ? static_cast<int>(std::ceil(std::max({f.lo, f.hi, rmax}) / len))
                             : 1;
-    const std::size_t n_now = all.size();
-    for (std::size_t k = 0; k < n_now; ++k) {
-      const Src src = all[k];
-      const std::size_t i = src.source;
-      const double q = axis == 0 ? src.sx * s_.x[i] + src.ox : src.sy * s_.y[i] + src.oy;
-      const double own = reach_of(i);
-      auto push = [&](double s, double o) {
-        Src img = src;
-        if (axis == 0) {
-          img.sx = s * src.sx;
-          img.ox = s * src.ox + o;
+    const std::size_t n_now = n + images_.size();
+    auto scan = [&](std::size_t b, std::size_t e) {
+      std::vector<Image> out;
+      for (std::size_t k = b; k < e; ++k) {
+        const Image src =
+            k < n ? Image{static_cast<std::uint32_t>(k), 1.0, 0.0, 1.0, 0.0} : images_[k - n];
+        const std::size_t i = src.source;
+        const double q = axis == 0 ? src.sx * s_.x[i] + src.ox : src.sy * s_.y[i] + src.oy;
+        const double own = reach_of(i);
+        auto push = [&](double sc, double o) {
+          Image img = src;
+          if (axis == 0) {
+            img.sx = sc * src.sx;
+            img.ox = sc * src.ox + o;
+          } else {
+            img.sy = sc * src.sy;
+            img.oy = sc * src.oy + o;
+          }
+          out.push_back(img);
+        };
+        // Seen across lo: the particle's image lands below lo (a mirror of a particle near lo,
+        // or the periodic copy of one near hi); across hi likewise.
+        const double need_lo = std::max(f.lo, own), need_hi = std::max(f.hi, own);
+        if (ab.kind == BoundaryKind::periodic) {
+          for (int m = 0; m < periods; ++m) {
+            if (q - ab.lo_m + m * len < need_hi) push(1.0, (m + 1) * len);
+            if (ab.hi_m - q + m * len < need_lo) push(1.0, -(m + 1) * len);
+          }
         } else {
-          img.sy = s * src.sy;
-          img.oy = s * src.oy + o;
+          if (q - ab.lo_m < need_lo) push(-1.0, 2.0 * ab.lo_m);
+          if (ab.hi_m - q < need_hi) push(-1.0, 2.0 * ab.hi_m);
         }
-        all.push_back(img);
-      };
-      // Seen across lo: the particle's image lands below lo (a mirror of a particle near lo,
-      // or the periodic copy of one near hi); across hi likewise.
-      const double need_lo = std::max(f.lo, own), need_hi = std::max(f.hi, own);
-      if (ab.kind == BoundaryKind::periodic) {
-        for (int m = 0; m < periods; ++m) {
-          if (q - ab.lo_m + m * len < need_hi) push(1.0, (m + 1) * len);
-          if (ab.hi_m - q + m * len < need_lo) push(1.0, -(m + 1) * len);
-        }
-      } else {
-        if (q - ab.lo_m < need_lo) push(-1.0, 2.0 * ab.lo_m);
-        if (ab.hi_m - q < need_hi) push(-1.0, 2.0 * ab.hi_m);
       }
-    }
+      return out;
+    };
+    for (const std::vector<Image>& part : rb::chunk_results(n_now, scan))
+      images_.insert(images_.end(), part.begin(), part.end());
   }
-  if (images_.capacity() < all.size() - n) images_.reserve(2 * (all.size() - n));
-  images_.assign(all.begin() + static_cast<std::ptrdiff_t>(n), all.end());
   s_.resize(n + images_.size());
   refresh_image_kinematics();
   set_image_identity();
@@ -517,7 +519,10 @@ void GasDynamics::density_pass(bool& need_rebuild) {
           }
           std::uint32_t na = 0;
           double h_cover = 0.0;
-          auto cover = [&](double h) {
+          // Both helpers are forced inline: as calls (which the compiler's unit-wide inlining
+          // budget chose for `cover` after an unrelated change elsewhere in this file) the
+          // loop's state goes through memory and the pass is 15-20 % slower.
+          auto cover = [&](double h) __attribute__((always_inline)) {
             h_cover = h * (1.0 + kCoverGrowth);
             na = 0;
             for (std::uint32_t k = k0; k < k1; k += kWidth) {
@@ -548,7 +553,8 @@ void GasDynamics::density_pass(bool& need_rebuild) {
           };
           // rho(h) and d rho / dh: rho = sigma/h^2 sum m w,
           // d rho / dh = -sigma/h^3 sum m (2 w + q w').
-          auto density_sums = [&](double h, double& rho, double& drho_dh) {
+          auto density_sums = [&](double h, double& rho, double& drho_dh)
+              __attribute__((always_inline)) {
             if (h > h_cover) cover(h);
             const double inv_h = 1.0 / h;
             V sw[kParts] = {}, sd[kParts] = {};

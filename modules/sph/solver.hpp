@@ -195,7 +195,6 @@ class GasDynamics {
     double sx, ox, sy, oy;
   };
   std::vector<Image> images_;
-  std::vector<Image> image_work_;  ///< real particles and images while images are made
 
   // Neighbour rows of the real particles (rb::NeighbourRows: every particle, real or image,
   // within max(reach_a, reach_b) + pad), each padded to whole lanes with the index of a far,
