@@ -253,6 +253,11 @@ nlohmann::json Simulation::run(const std::filesystem::path& out_dir, int threads
   for (const auto& m : modules_) {
     nlohmann::json ms;
     m->summarize(ms);
+    // The module's own share of state_hash: with several modules in one scene it tells which
+    // of them differs between two runs.
+    StateHasher hm;
+    m->hash_state(hm);
+    ms["state_hash"] = hex64(hm.value());
     summary["modules"][std::string(m->name())] = ms;
   }
   {
