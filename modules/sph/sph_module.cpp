@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <optional>
 #include <sstream>
 
 #include "engine/errors.hpp"
@@ -52,6 +53,84 @@ SchemeParams read_scheme(const CaseNode& node) {
   }
   p.alpha_u = sc->number_or("conductivity", p.alpha_u, between(0.0, 10.0));
   return p;
+}
+
+/// A piecewise-linear profile of the set-up's state along x, y or the distance r from the
+/// set-up's centre, held at its end values beyond the first and last point. Each quantity it
+/// gives replaces the set-up's uniform value: density through the particle masses (the lattice
+/// is kept, so m_i = rho(s_i) times the area per particle), pressure through the specific
+/// energy (u_i from the SPH density and P(s_i)), velocity along the profile's direction (x, y,
+/// or radial).
+struct Profile {
+  enum class Along { x, y, r } along = Along::x;
+  double cx = 0.0, cy = 0.0;  ///< centre for Along::r
+  std::vector<double> at, rho, p, v;
+
+  double coord(double x, double y) const {
+    return along == Along::x ? x : along == Along::y ? y : std::hypot(x - cx, y - cy);
+  }
+  double value(const std::vector<double>& f, double q) const {
+    if (q <= at.front()) return f.front();
+    if (q >= at.back()) return f.back();
+    const auto k = static_cast<std::size_t>(std::upper_bound(at.begin(), at.end(), q) - at.begin());
+    const double w = (q - at[k - 1]) / (at[k] - at[k - 1]);
+    return f[k - 1] + w * (f[k] - f[k - 1]);
+  }
+};
+
+std::optional<Profile> read_profile(const CaseNode& su) {
+  const auto n = su.object_opt("profile");
+  if (!n) return std::nullopt;
+  Profile pr;
+  const std::string a = n->choice("along", {"x", "y", "r"});
+  pr.along = a == "x" ? Profile::Along::x : a == "y" ? Profile::Along::y : Profile::Along::r;
+  pr.at = n->numbers("at_m", 0, pr.along == Profile::Along::r ? non_negative() : any_number());
+  if (pr.at.size() < 2) n->fail("at_m", "needs at least two points");
+  for (std::size_t k = 1; k < pr.at.size(); ++k)
+    if (!(pr.at[k] > pr.at[k - 1])) {
+      std::ostringstream m;
+      m << "must increase strictly: element " << k << " (" << pr.at[k]
+        << ") does not exceed element " << k - 1 << " (" << pr.at[k - 1] << ")";
+      n->fail("at_m", m.str());
+    }
+  auto values = [&](const std::string& key, Range r) {
+    if (!n->has(key)) return std::vector<double>{};
+    const auto& raw = n->raw(key);
+    if (raw.is_array() && raw.size() != pr.at.size())
+      n->fail(key, "needs one value per point of at_m (" + std::to_string(pr.at.size()) +
+                       "), got " + std::to_string(raw.size()));
+    return n->numbers(key, pr.at.size(), r);
+  };
+  pr.rho = values("density_kg_per_m3", positive());
+  pr.p = values("pressure_pa", positive());
+  pr.v = values("velocity_m_per_s", any_number());
+  if (pr.rho.empty() && pr.p.empty() && pr.v.empty())
+    n->fail(
+        "at_m",
+        "the profile gives no quantity: add density_kg_per_m3, pressure_pa or velocity_m_per_s");
+  return pr;
+}
+
+/// Applies a profile to a set-up of uniform density rho_set: masses scaled, velocity set along
+/// the profile, and the initial pressure it gives, if any.
+void apply_profile(const Profile& pr, double rho_set, cases::Problem& pb) {
+  GasStore& s = pb.store;
+  for (std::size_t i = 0; i < s.count; ++i) {
+    const double q = pr.coord(s.x[i], s.y[i]);
+    if (!pr.rho.empty()) s.m[i] *= pr.value(pr.rho, q) / rho_set;
+    if (pr.v.empty()) continue;
+    const double v = pr.value(pr.v, q);
+    if (pr.along == Profile::Along::x) {
+      s.vx[i] = v;
+    } else if (pr.along == Profile::Along::y) {
+      s.vy[i] = v;
+    } else if (q > 0.0) {
+      s.vx[i] = v * (s.x[i] - pr.cx) / q;
+      s.vy[i] = v * (s.y[i] - pr.cy) / q;
+    }
+  }
+  if (!pr.p.empty())
+    pb.initial_pressure = [pr](double x, double y) { return pr.value(pr.p, pr.coord(x, y)); };
 }
 
 AxisBoundary read_axis(const CaseNode& b, const std::string& key) {
@@ -125,12 +204,18 @@ SphModule::SphModule(const CaseNode& node, Scene& scene) : scene_(scene) {
     charge_.layout = read_layout(su, {"rings", "glass"}, "rings");
     charge_.h_max_factor = su.number_or("h_max_factor", charge_.h_max_factor, at_least(1.0));
     pb = cases::charge_in_vacuum(charge_, params);
+    std::vector<double> c{0.0, 0.0};
     if (su.has("center_m")) {
-      const auto c = su.numbers("center_m", 2, any_number());
+      c = su.numbers("center_m", 2, any_number());
       for (std::size_t i = 0; i < pb.store.count; ++i) {
         pb.store.x[i] += c[0];
         pb.store.y[i] += c[1];
       }
+    }
+    if (auto pr = read_profile(su)) {
+      pr->cx = c[0];
+      pr->cy = c[1];
+      apply_profile(*pr, charge_.rho, pb);
     }
   } else {
     const auto lo = su.numbers("min_m", 2, any_number()), hi = su.numbers("max_m", 2, any_number());
@@ -158,6 +243,13 @@ SphModule::SphModule(const CaseNode& node, Scene& scene) : scene_(scene) {
       pb.store.vy[i] = v0[1];
     }
     pb.params = params;
+    if (auto pr = read_profile(su)) {
+      pr->cx = 0.5 * (lo[0] + hi[0]);
+      pr->cy = 0.5 * (lo[1] + hi[1]);
+      apply_profile(*pr, rho, pb);
+      // The uniform pressure where the profile gives none: u follows the SPH density.
+      if (!pb.initial_pressure) pb.initial_pressure = [pres](double, double) { return pres; };
+    }
   }
   for (std::size_t i = 0; i < pb.store.count; ++i) pb.store.material[i] = mat_index;
   if (auto b = node.object_opt("boundaries")) {
