@@ -4,7 +4,6 @@
 // a coupled run is the coupling, not its neighbours in the graph.
 #include <gtest/gtest.h>
 
-#include <fstream>
 #include <string>
 
 #include "support/cli.hpp"
@@ -14,8 +13,7 @@ using namespace rb::test;
 namespace {
 
 nlohmann::json modules_of(const std::string& config) {
-  std::ifstream in(source_path(config));
-  return nlohmann::json::parse(in)["modules"];
+  return read_json(source_path(config))["modules"];
 }
 
 /// A case of the given modules (taken from the shipped cases) on a fixed step of 30 ns for
@@ -28,10 +26,7 @@ nlohmann::json scene(const nlohmann::json& modules) {
 
 nlohmann::json run_scene(const nlohmann::json& c, int threads, const std::string& name) {
   const auto dir = scratch(name);
-  write_file(dir / "case.json", c.dump(2));
-  const auto r =
-      run_cli("run " + (dir / "case.json").string() + " --out " + (dir / "out").string() +
-              " --threads " + std::to_string(threads) + " --log warn");
+  const auto r = run_case_json(c, dir, threads);
   EXPECT_EQ(r.exit_code, 0) << r.output;
   if (r.exit_code != 0) return {};
   const auto s = read_json(dir / "out" / "summary.json");

@@ -3,10 +3,7 @@
 // positions themselves. A gas block moving at (1, 0.5) m/s crosses the unit box's edges in both
 // directions; every frame must show every particle inside [0, 1)^2 with its velocity unchanged.
 #include <gtest/gtest.h>
-
 #include <hdf5.h>
-
-#include <fstream>
 
 #include "support/cli.hpp"
 #include "support/h5.hpp"
@@ -15,8 +12,7 @@ using namespace rb::test;
 
 TEST(SphFrames, PeriodicPositionsAreWrappedIntoTheBox) {
   const auto dir = scratch("sph_frames");
-  const auto cfg = dir / "moving_block.json";
-  std::ofstream(cfg) << R"({
+  const auto r = run_case_json(nlohmann::json::parse(R"({
   "modules": {
     "sph": {
       "materials": {"air": {"eos": "ideal_gas", "gamma": 1.4}},
@@ -28,8 +24,8 @@ TEST(SphFrames, PeriodicPositionsAreWrappedIntoTheBox) {
   },
   "time": {"end_s": 0.6, "dt_s": "auto"},
   "output": {"series_interval_s": 0.1, "frame_interval_s": 0.1}
-})";
-  const auto r = run_cli("run " + cfg.string() + " --out " + (dir / "out").string() + " --log warn");
+})"),
+                               dir);
   ASSERT_EQ(r.exit_code, 0) << r.output;
   hid_t f = H5Fopen((dir / "out" / "result.h5").c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
   ASSERT_GE(f, 0);

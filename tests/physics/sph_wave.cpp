@@ -56,9 +56,7 @@ Wave run_wave(int per_wavelength) {
       {"time", {{"end_s", 0.25}, {"dt_s", "auto"}}},
       {"output", {{"series_interval_s", 0.05}, {"frame_interval_s", 0.25}}}};
   const auto dir = scratch("sph_wave_" + std::to_string(per_wavelength));
-  write_file(dir / "wave.json", cfg.dump());
-  const auto r = run_cli("run " + (dir / "wave.json").string() + " --out " +
-                         (dir / "out").string() + " --log warn");
+  const auto r = run_case_json(cfg, dir);
   EXPECT_EQ(r.exit_code, 0) << r.output;
   hid_t f = H5Fopen((dir / "out" / "result.h5").c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
   EXPECT_GE(f, 0);

@@ -68,6 +68,16 @@ inline nlohmann::json read_json(const std::filesystem::path& p) {
   return nlohmann::json::parse(in);
 }
 
+/// Writes a case built in the test to dir/case.json and runs it into dir/out (result.h5,
+/// summary.json there); threads 0 leaves the CLI's default.
+inline CliResult run_case_json(const nlohmann::json& c, const std::filesystem::path& dir,
+                               int threads = 0) {
+  write_file(dir / "case.json", c.dump(2));
+  return run_cli("run " + (dir / "case.json").string() + " --out " + (dir / "out").string() +
+                 (threads > 0 ? " --threads " + std::to_string(threads) : std::string()) +
+                 " --log warn");
+}
+
 /// Runs a case through the CLI into a fresh scratch folder and returns its summary.json,
 /// checking the run completed.
 inline nlohmann::json run_case(const std::string& case_file, int threads, const std::string& name,
