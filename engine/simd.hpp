@@ -37,7 +37,7 @@ inline void store(double* p, V v) {
 
 inline D4 sqrt(D4 v) {
 #if defined(__AVX__)
-  return __builtin_ia32_sqrtpd256(v);
+  return _mm256_sqrt_pd(v);
 #else
   return D4{std::sqrt(v[0]), std::sqrt(v[1]), std::sqrt(v[2]), std::sqrt(v[3])};
 #endif
@@ -53,11 +53,37 @@ inline double hmax(D4 v) {
 }
 
 using U4 = std::uint32_t __attribute__((vector_size(16)));
+using U8 = std::uint32_t __attribute__((vector_size(32)));
+
+/// Lane l of the result is v[idx[l]]: a shuffle by indices known only at run time (GCC's
+/// two-operand __builtin_shuffle; Clang has no such builtin, so the same instruction by name).
+inline U4 permute(U4 v, U4 idx) {
+#if !defined(__clang__)
+  return __builtin_shuffle(v, idx);
+#elif defined(__AVX__)
+  return reinterpret_cast<U4>(
+      _mm_permutevar_ps(reinterpret_cast<__m128>(v), reinterpret_cast<__m128i>(idx)));
+#else
+  return U4{v[idx[0]], v[idx[1]], v[idx[2]], v[idx[3]]};
+#endif
+}
+inline U8 permute(U8 v, U8 idx) {
+#if !defined(__clang__)
+  return __builtin_shuffle(v, idx);
+#elif defined(__AVX2__)
+  return reinterpret_cast<U8>(
+      _mm256_permutevar8x32_epi32(reinterpret_cast<__m256i>(v), reinterpret_cast<__m256i>(idx)));
+#else
+  U8 r;
+  for (int l = 0; l < 8; ++l) r[l] = v[idx[l]];
+  return r;
+#endif
+}
 
 /// Lane bits of a mask (bit l set if lane l is true).
 inline unsigned bits(I4 mask) {
 #if defined(__AVX__)
-  return static_cast<unsigned>(__builtin_ia32_movmskpd256(reinterpret_cast<D4>(mask)));
+  return static_cast<unsigned>(_mm256_movemask_pd(reinterpret_cast<__m256d>(mask)));
 #else
   return static_cast<unsigned>((mask[0] & 1) | (mask[1] & 2) | (mask[2] & 4) | (mask[3] & 8));
 #endif
@@ -73,7 +99,7 @@ inline unsigned compress(I4 mask, const std::uint32_t* idx, std::uint32_t* out) 
   const unsigned b = bits(mask);
   U4 v;
   std::memcpy(&v, idx, sizeof v);
-  const U4 picked = __builtin_shuffle(v, kPick[b]);
+  const U4 picked = permute(v, kPick[b]);
   std::memcpy(out, &picked, sizeof picked);
   return static_cast<unsigned>(__builtin_popcount(b));
 }
@@ -81,14 +107,14 @@ inline unsigned compress(I4 mask, const std::uint32_t* idx, std::uint32_t* out) 
 /// Transposes four rows of four (r_l = four consecutive fields of item l) into four columns
 /// (c_f = field f of items 0..3).
 inline void transpose(D4 r0, D4 r1, D4 r2, D4 r3, D4& c0, D4& c1, D4& c2, D4& c3) {
-  const D4 t0 = __builtin_shuffle(r0, r1, I4{0, 4, 2, 6});
-  const D4 t1 = __builtin_shuffle(r0, r1, I4{1, 5, 3, 7});
-  const D4 t2 = __builtin_shuffle(r2, r3, I4{0, 4, 2, 6});
-  const D4 t3 = __builtin_shuffle(r2, r3, I4{1, 5, 3, 7});
-  c0 = __builtin_shuffle(t0, t2, I4{0, 1, 4, 5});
-  c1 = __builtin_shuffle(t1, t3, I4{0, 1, 4, 5});
-  c2 = __builtin_shuffle(t0, t2, I4{2, 3, 6, 7});
-  c3 = __builtin_shuffle(t1, t3, I4{2, 3, 6, 7});
+  const D4 t0 = __builtin_shufflevector(r0, r1, 0, 4, 2, 6);
+  const D4 t1 = __builtin_shufflevector(r0, r1, 1, 5, 3, 7);
+  const D4 t2 = __builtin_shufflevector(r2, r3, 0, 4, 2, 6);
+  const D4 t3 = __builtin_shufflevector(r2, r3, 1, 5, 3, 7);
+  c0 = __builtin_shufflevector(t0, t2, 0, 1, 4, 5);
+  c1 = __builtin_shufflevector(t1, t3, 0, 1, 4, 5);
+  c2 = __builtin_shufflevector(t0, t2, 2, 3, 6, 7);
+  c3 = __builtin_shufflevector(t1, t3, 2, 3, 6, 7);
 }
 
 /// Fields [first, first + 4) of the packed records base[idx[0..3]] as four lane vectors.
@@ -105,12 +131,15 @@ using D8 = double __attribute__((vector_size(64)));
 using I8 = std::int64_t __attribute__((vector_size(64)));
 
 inline D8 sqrt(D8 v) {
-#if defined(__AVX512F__)
+#if defined(__AVX512F__) && defined(__clang__)
+  return _mm512_sqrt_pd(v);
+#elif defined(__AVX512F__)
+  // (GCC's _mm512_sqrt_pd passes an undefined source to this builtin and warns about it.)
   return __builtin_ia32_sqrtpd512_mask(v, D8{}, static_cast<__mmask8>(-1),
                                        _MM_FROUND_CUR_DIRECTION);
 #elif defined(__AVX__)
-  const D4 lo = __builtin_ia32_sqrtpd256(D4{v[0], v[1], v[2], v[3]});
-  const D4 hi = __builtin_ia32_sqrtpd256(D4{v[4], v[5], v[6], v[7]});
+  const D4 lo = _mm256_sqrt_pd(D4{v[0], v[1], v[2], v[3]});
+  const D4 hi = _mm256_sqrt_pd(D4{v[4], v[5], v[6], v[7]});
   return __builtin_shufflevector(lo, hi, 0, 1, 2, 3, 4, 5, 6, 7);
 #else
   D8 r;
@@ -188,17 +217,17 @@ inline void gather8(const Pack* base, const std::uint32_t* idx, std::size_t firs
 /// accumulators at once: seven vector additions instead of eight horizontal sums.
 inline D8 sum8(const D8 (&v)[8]) {
   auto pairs = [](D8 a, D8 b) {
-    return __builtin_shuffle(a, b, I8{0, 8, 2, 10, 4, 12, 6, 14}) +
-           __builtin_shuffle(a, b, I8{1, 9, 3, 11, 5, 13, 7, 15});
+    return __builtin_shufflevector(a, b, 0, 8, 2, 10, 4, 12, 6, 14) +
+           __builtin_shufflevector(a, b, 1, 9, 3, 11, 5, 13, 7, 15);
   };
   auto quads = [](D8 p, D8 q) {
-    return __builtin_shuffle(p, q, I8{0, 1, 8, 9, 4, 5, 12, 13}) +
-           __builtin_shuffle(p, q, I8{2, 3, 10, 11, 6, 7, 14, 15});
+    return __builtin_shufflevector(p, q, 0, 1, 8, 9, 4, 5, 12, 13) +
+           __builtin_shufflevector(p, q, 2, 3, 10, 11, 6, 7, 14, 15);
   };
   const D8 s = quads(pairs(v[0], v[1]), pairs(v[2], v[3]));
   const D8 t = quads(pairs(v[4], v[5]), pairs(v[6], v[7]));
-  return __builtin_shuffle(s, t, I8{0, 1, 2, 3, 8, 9, 10, 11}) +
-         __builtin_shuffle(s, t, I8{4, 5, 6, 7, 12, 13, 14, 15});
+  return __builtin_shufflevector(s, t, 0, 1, 2, 3, 8, 9, 10, 11) +
+         __builtin_shufflevector(s, t, 4, 5, 6, 7, 12, 13, 14, 15);
 }
 
 /// Stores the v[l] of the lanes set in mask to out[0..), in lane order, and returns how many
@@ -206,7 +235,6 @@ inline D8 sum8(const D8 (&v)[8]) {
 inline unsigned compress(I4 mask, D4 v, double* out) {
   // A shuffle of the eight 32-bit halves (one vpermd with AVX2; a variable double shuffle has
   // no AVX2 instruction and would be done lane by lane).
-  using U8 = std::uint32_t __attribute__((vector_size(32)));
   static constexpr U8 kPick[16] = {
       {0, 1, 0, 1, 0, 1, 0, 1}, {0, 1, 0, 1, 0, 1, 0, 1}, {2, 3, 0, 1, 0, 1, 0, 1},
       {0, 1, 2, 3, 0, 1, 0, 1}, {4, 5, 0, 1, 0, 1, 0, 1}, {0, 1, 4, 5, 0, 1, 0, 1},
@@ -215,7 +243,7 @@ inline unsigned compress(I4 mask, D4 v, double* out) {
       {4, 5, 6, 7, 0, 1, 0, 1}, {0, 1, 4, 5, 6, 7, 0, 1}, {2, 3, 4, 5, 6, 7, 0, 1},
       {0, 1, 2, 3, 4, 5, 6, 7}};
   const unsigned b = bits(mask);
-  const U8 picked = __builtin_shuffle(reinterpret_cast<U8>(v), kPick[b]);
+  const U8 picked = permute(reinterpret_cast<U8>(v), kPick[b]);
   std::memcpy(out, &picked, sizeof picked);
   return static_cast<unsigned>(__builtin_popcount(b));
 }
@@ -243,8 +271,8 @@ inline void gather8x8(const Pack* base, const std::uint32_t* idx, std::size_t fi
     r[l] = load<D8>(reinterpret_cast<const double*>(base + idx[l]) + first);
   D8 a[8];
   for (int k = 0; k < 4; ++k) {
-    a[k] = __builtin_shuffle(r[2 * k], r[2 * k + 1], I8{0, 8, 2, 10, 4, 12, 6, 14});
-    a[k + 4] = __builtin_shuffle(r[2 * k], r[2 * k + 1], I8{1, 9, 3, 11, 5, 13, 7, 15});
+    a[k] = __builtin_shufflevector(r[2 * k], r[2 * k + 1], 0, 8, 2, 10, 4, 12, 6, 14);
+    a[k + 4] = __builtin_shufflevector(r[2 * k], r[2 * k + 1], 1, 9, 3, 11, 5, 13, 7, 15);
   }
   // a[k] holds the even fields of rows 2k, 2k+1; a[k + 4] the odd ones.
   D8 b[8];
@@ -252,13 +280,13 @@ inline void gather8x8(const Pack* base, const std::uint32_t* idx, std::size_t fi
     for (int par = 0; par < 2; ++par) {
       const D8 p = a[par * 4 + half * 2], q = a[par * 4 + half * 2 + 1];
       // fields par + {0, 4} and par + {2, 6} of rows 4 half .. 4 half + 3
-      b[half * 4 + par] = __builtin_shuffle(p, q, I8{0, 1, 8, 9, 4, 5, 12, 13});
-      b[half * 4 + par + 2] = __builtin_shuffle(p, q, I8{2, 3, 10, 11, 6, 7, 14, 15});
+      b[half * 4 + par] = __builtin_shufflevector(p, q, 0, 1, 8, 9, 4, 5, 12, 13);
+      b[half * 4 + par + 2] = __builtin_shufflevector(p, q, 2, 3, 10, 11, 6, 7, 14, 15);
     }
   // b[half * 4 + j] holds fields j and j + 4 (j = 0..3) of rows 4 half .. 4 half + 3.
   for (int j = 0; j < 4; ++j) {
-    c[j] = __builtin_shuffle(b[j], b[4 + j], I8{0, 1, 2, 3, 8, 9, 10, 11});
-    c[j + 4] = __builtin_shuffle(b[j], b[4 + j], I8{4, 5, 6, 7, 12, 13, 14, 15});
+    c[j] = __builtin_shufflevector(b[j], b[4 + j], 0, 1, 2, 3, 8, 9, 10, 11);
+    c[j + 4] = __builtin_shufflevector(b[j], b[4 + j], 4, 5, 6, 7, 12, 13, 14, 15);
   }
 }
 
