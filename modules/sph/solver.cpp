@@ -397,10 +397,10 @@ inline void gather(const Pack* base, const std::uint32_t* idx, std::size_t first
     simd::gather4(base, idx, first, c0, c1, c2, c3);
 }
 
-/// All 16 fields of base[idx[0 .. kWidth)].
+/// The first 16 fields of base[idx[0 .. kWidth)].
 template <class Pack>
 inline void gather16(const Pack* base, const std::uint32_t* idx, V (&f)[16]) {
-  static_assert(sizeof(Pack) == 16 * sizeof(double));
+  static_assert(sizeof(Pack) >= 16 * sizeof(double));
   if constexpr (kParts == 1) {
     simd::gather8x8(base, idx, 0, reinterpret_cast<V(&)[8]>(f[0]));
     simd::gather8x8(base, idx, 8, reinterpret_cast<V(&)[8]>(f[8]));
@@ -468,17 +468,38 @@ void GasDynamics::density_pass(bool& need_rebuild) {
   blend_.resize(n);
   scratch_ratio_.resize(n);
   dpack_.resize(nt + 1);
+  // With Dissipation::riemann the acceleration slots carry u (and 0): the same gradient sums
+  // then give grad u, for the pressure gradient the reconstruction needs (the switch that needs
+  // the acceleration gradient is not used).
+  const bool riemann = params_.dissipation == Dissipation::riemann;
+  if (riemann)
+    for (auto* v :
+         {&grad_rho_x_, &grad_rho_y_, &grad_p_x_, &grad_p_y_, &gv00_, &gv01_, &gv10_, &gv11_})
+      v->resize(n);
   rb::parallel_for(n, [&](std::size_t b, std::size_t e) {
     for (std::size_t j = b; j < e; ++j)
-      dpack_[j] = {s_.x[j], s_.y[j], s_.m[j], s_.h[j], s_.vx[j], s_.vy[j], s_.ax[j], s_.ay[j]};
+      dpack_[j] = {s_.x[j],
+                   s_.y[j],
+                   s_.m[j],
+                   s_.h[j],
+                   s_.vx[j],
+                   s_.vy[j],
+                   riemann ? s_.u[j] : s_.ax[j],
+                   riemann ? 0.0 : s_.ay[j]};
   });
   // Images: their refreshed kinematics, the source's mass and mirrored acceleration.
   rb::parallel_for(images_.size(), [&](std::size_t b, std::size_t e) {
     for (std::size_t k = b; k < e; ++k) {
       const Image& im = images_[k];
       const std::size_t g = n + k, i = im.source;
-      dpack_[g] = {s_.x[g],  s_.y[g],  s_.m[i],          s_.h[i],
-                   s_.vx[g], s_.vy[g], im.sx * s_.ax[i], im.sy * s_.ay[i]};
+      dpack_[g] = {s_.x[g],
+                   s_.y[g],
+                   s_.m[i],
+                   s_.h[i],
+                   s_.vx[g],
+                   s_.vy[g],
+                   riemann ? s_.u[i] : im.sx * s_.ax[i],
+                   riemann ? 0.0 : im.sy * s_.ay[i]};
     }
   });
   dpack_[nt] = {kFar, kFar, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
@@ -618,6 +639,7 @@ void GasDynamics::density_pass(bool& need_rebuild) {
           // Accumulators, added in groups of eight (simd::sum8): the kernel sums sw, sd, W00, W01,
           // W11, T00, T01, T11, then the velocity and acceleration gradients.
           V ka[kParts][8] = {}, ga[kParts][8] = {};
+          V grx_sum[kParts] = {}, gry_sum[kParts] = {};  // sum (-m F / r / cf) d (riemann)
           unsigned cnt = 0;
           for (std::uint32_t k0c = 0; k0c < na; k0c += kLanes)
             for (unsigned part = 0; part < kParts; ++part) {
@@ -650,6 +672,10 @@ void GasDynamics::density_pass(bool& need_rebuild) {
               ga[part][5] += g * dax * dy;
               ga[part][6] += g * day * dx;
               ga[part][7] += g * day * dy;
+              if (riemann) {
+                grx_sum[part] += g * dx;
+                gry_sum[part] += g * dy;
+              }
             }
           const std::array<double, 8> ks = totals8(ka), gs = totals8(ga);
           const double cw = K::kSigma * inv_h * inv_h, cf = cw * inv_h;
@@ -735,7 +761,24 @@ void GasDynamics::density_pass(bool& need_rebuild) {
           const EosState st = evaluate(eos_[s_.material[i]], rho, s_.u[i]);
           s_.p[i] = st.pressure_pa;
           s_.cs[i] = st.sound_speed_m_per_s;
-          if (prm.viscosity_switch) {
+          if (riemann) {
+            // grad rho of the summation density, sum_b m_b grad_a W_ab(h_a); grad u by the
+            // linear-exact estimator (from the u in the acceleration slots, as grad v); grad P
+            // = (dP/drho)_u grad rho + (dP/du)_rho grad u, for P proportional to rho u (the
+            // ideal gas, the only law so far).
+            const double grx = -cf * total(grx_sum), gry = -cf * total(gry_sum);
+            const double gux = A00 * i00 + A01 * i01, guy = A00 * i01 + A01 * i11;
+            const double P = st.pressure_pa, u = s_.u[i];
+            const double dp_du = u > 0.0 ? P / u : 0.0;
+            grad_rho_x_[i] = grx;
+            grad_rho_y_[i] = gry;
+            grad_p_x_[i] = P / rho * grx + dp_du * gux;
+            grad_p_y_[i] = P / rho * gry + dp_du * guy;
+            gv00_[i] = g00;
+            gv01_[i] = g01;
+            gv10_[i] = g10;
+            gv11_[i] = g11;
+          } else if (prm.viscosity_switch) {
             const double c = st.sound_speed_m_per_s;
             const double xi_b = div * div / (div * div + curl * curl + 1e-300);
             const double A = xi_b * std::max(-ddiv_dt, 0.0);
@@ -964,6 +1007,198 @@ void GasDynamics::force_pass() {
       256);
 }
 
+// Dissipation::riemann (see solver.hpp): the pair's pressure P* from an HLLC Riemann problem
+// between face states reconstructed to the pair's midpoint, on the pressure gradient's pair
+// vector; each end's heating from the work at the contact velocity, with the cooling cap. Each
+// particle sums its own row as in force_pass; the pair's expression is antisymmetric in exact
+// arithmetic (swapping the ends negates the normal, swaps left and right and negates S*), so
+// momentum and energy are conserved to round-off, not bit for bit as in force_pass.
+template <class K>
+void GasDynamics::riemann_force_pass() {
+  const std::size_t n = s_.count, nt = s_.total();
+  const bool iad = params_.gradient == GradientKind::iad;
+  const double cap = params_.riemann_cooling_cap, dt = dt_;
+  std::vector<RiemannPack>& pk = riemann_pack_;
+  pk.resize(nt + 1);
+  rb::parallel_for(n, [&](std::size_t b, std::size_t e) {
+    for (std::size_t j = b; j < e; ++j) {
+      const double ro = s_.omega[j] * s_.rho[j];
+      const double f = iad ? blend_[j] : 1.0;  // kernel-gradient share
+      const double ci = iad ? 1.0 / (s_.rho[j] * s_.rho[j]) : 0.0;
+      // The cooling this particle may give to each of its pairs in this step.
+      const double allow = dt > 0.0 ? cap * s_.u[j] / (dt * std::max(1.0, double(nnb_[j])))
+                                    : std::numeric_limits<double>::infinity();
+      pk[j] = {s_.x[j],
+               s_.y[j],
+               s_.vx[j],
+               s_.vy[j],
+               1.0 / s_.h[j],
+               s_.m[j],
+               s_.cs[j],
+               s_.p[j],
+               s_.rho[j],
+               f / (ro * s_.rho[j]),
+               ci * c00_[j],
+               ci * c01_[j],
+               ci * c11_[j],
+               grad_rho_x_[j],
+               grad_rho_y_[j],
+               grad_p_x_[j],
+               grad_p_y_[j],
+               gv00_[j],
+               gv01_[j],
+               gv10_[j],
+               gv11_[j],
+               allow,
+               0.0,
+               0.0};
+    }
+  });
+  // Images: the source's entry at the image's position and velocity; under a mirror S =
+  // diag(sx, sy), vectors go to S g and matrices to S M S.
+  rb::parallel_for(images_.size(), [&](std::size_t b, std::size_t e) {
+    for (std::size_t k = b; k < e; ++k) {
+      const Image& im = images_[k];
+      const std::size_t g = n + k, i = im.source;
+      RiemannPack f = pk[i];
+      f.x = s_.x[g];
+      f.y = s_.y[g];
+      f.vx = s_.vx[g];
+      f.vy = s_.vy[g];
+      const double sxy = im.sx * im.sy;
+      f.c01 *= sxy;
+      f.g01 *= sxy;
+      f.g10 *= sxy;
+      f.grx *= im.sx;
+      f.gry *= im.sy;
+      f.gpx *= im.sx;
+      f.gpy *= im.sy;
+      pk[g] = f;
+    }
+  });
+  // The padding dummy: far, massless, unit rho and 1/h so no term is 0 / 0.
+  pk[nt] = RiemannPack{};
+  pk[nt].x = pk[nt].y = kFar;
+  pk[nt].inv_h = pk[nt].rho = 1.0;
+  const RiemannPack* fp = pk.data();
+  const std::uint32_t* nbr = rows_.rows().item.data();
+  const std::uint32_t* row_offset = rows_.rows().offset.data();
+  const std::uint32_t dummy = static_cast<std::uint32_t>(nt);
+  const bool pairs_valid = pairs_valid_;
+  const std::uint32_t* pair_rows = pairs_.data();
+  const std::uint32_t* pair_len = pairs_len_.data();
+  const double beta = params_.beta;
+  if (!pairs_valid) ++stats_.force_row_filters;
+  rb::parallel_for_balanced(
+      n,
+      [&](std::size_t b0, std::size_t e0) {
+        std::vector<std::uint32_t> act;
+        for (std::size_t i = b0; i < e0; ++i) {
+          const RiemannPack& A = fp[i];
+          const std::uint32_t* list;
+          std::uint32_t na;
+          if (pairs_valid) {
+            list = pair_rows + row_offset[i];
+            na = pair_len[i];
+          } else {
+            // The row filtered to r < 2 max(h_a, h_b), as force_pass does.
+            act.clear();
+            for (std::uint32_t k = row_offset[i]; k < row_offset[i + 1]; ++k) {
+              const RiemannPack& B = fp[nbr[k]];
+              const double dx = A.x - B.x, dy = A.y - B.y;
+              const double ih = std::min(A.inv_h, B.inv_h);
+              if ((dx * dx + dy * dy) * (ih * ih) < kSupport * kSupport) act.push_back(nbr[k]);
+            }
+            while (act.size() % kLanes) act.push_back(dummy);
+            list = act.data();
+            na = static_cast<std::uint32_t>(act.size());
+          }
+          V sfx[kParts] = {}, sfy[kParts] = {}, sdu[kParts] = {}, svs[kParts] = {};
+          for (std::uint32_t k0 = 0; k0 < na; k0 += kLanes)
+            for (unsigned part = 0; part < kParts; ++part) {
+              const std::uint32_t* idx = list + k0 + part * kWidth;
+              V f[16], q[8];
+              gather16(fp, idx, f);
+              gather(fp, idx, 16, q[0], q[1], q[2], q[3]);
+              gather(fp, idx, 20, q[4], q[5], q[6], q[7]);
+              const V bx = f[0], by = f[1], bvx = f[2], bvy = f[3], b_ih = f[4], bm = f[5];
+              const V bcs = f[6], bp = f[7], brho = f[8], bpt = f[9], bc00 = f[10];
+              const V bc01 = f[11], bc11 = f[12], bgrx = f[13], bgry = f[14], bgpx = f[15];
+              const V bgpy = q[0], bg00 = q[1], bg01 = q[2], bg10 = q[3], bg11 = q[4];
+              const V b_allow = q[5];
+              const V dx = A.x - bx, dy = A.y - by;
+              const V r2 = dx * dx + dy * dy;
+              const V ih = simd::min(splat(A.inv_h), b_ih);
+              const V active = simd::select((r2 * (ih * ih) < kSupport * kSupport) & (r2 > 0.0),
+                                            splat(1.0), V{});
+              const V r = simd::sqrt(r2);
+              const V inv_r = simd::select(r2 > 0.0, 1.0 / r, V{});
+              const V ex = dx * inv_r, ey = dy * inv_r;  // from b to a; the normal a -> b is -e
+              const V fa = kernel_f_inv<K>(r, A.inv_h), fb = kernel_f_inv<K>(r, b_ih);
+              const V wa = kernel_w_inv<K>(r, A.inv_h), wb = kernel_w_inv<K>(r, b_ih);
+              // The pair vector: the pressure force is -m_a m_b P* (G_a + G_b).
+              const V gx = (-(A.c00 * dx + A.c01 * dy) * wa + A.p_term * fa * ex) +
+                           (-(bc00 * dx + bc01 * dy) * wb + bpt * fb * ex);
+              const V gy = (-(A.c01 * dx + A.c11 * dy) * wa + A.p_term * fa * ey) +
+                           (-(bc01 * dx + bc11 * dy) * wb + bpt * fb * ey);
+              // Face states at the midpoint (a moves by -d/2, b by +d/2), each limited to lie
+              // between its own value and the pair mean, so that the two never cross.
+              auto lim = [](V v, V own, V mean) {
+                return simd::min(simd::max(v, simd::min(own, mean)), simd::max(own, mean));
+              };
+              const V hx = 0.5 * dx, hy = 0.5 * dy;
+              const V rm = 0.5 * (A.rho + brho), pm = 0.5 * (A.p + bp);
+              const V rL = lim(A.rho - (A.grx * hx + A.gry * hy), splat(A.rho), rm);
+              const V rR = lim(brho + (bgrx * hx + bgry * hy), brho, rm);
+              const V pL = lim(A.p - (A.gpx * hx + A.gpy * hy), splat(A.p), pm);
+              const V pR = lim(bp + (bgpx * hx + bgpy * hy), bp, pm);
+              const V ua = -(A.vx * ex + A.vy * ey), ub = -(bvx * ex + bvy * ey);
+              const V um = 0.5 * (ua + ub);
+              const V vLx = A.vx - (A.g00 * hx + A.g01 * hy),
+                      vLy = A.vy - (A.g10 * hx + A.g11 * hy);
+              const V vRx = bvx + (bg00 * hx + bg01 * hy), vRy = bvy + (bg10 * hx + bg11 * hy);
+              const V uL = lim(-(vLx * ex + vLy * ey), ua, um);
+              const V uR = lim(-(vRx * ex + vRy * ey), ub, um);
+              // Face sound speeds: the particles' scaled by sqrt((P/rho)_face / (P/rho)).
+              const V tiny = splat(std::numeric_limits<double>::min());
+              const V cL = A.cs * simd::sqrt(pL / rL * (A.rho / simd::max(splat(A.p), tiny)));
+              const V cR = bcs * simd::sqrt(pR / rR * (brho / simd::max(bp, tiny)));
+              // HLLC star state (Toro 2009, Eqs. 10.37, 10.42) with Davis's wave speeds.
+              const V SL = simd::min(uL - cL, uR - cR), SR = simd::max(uL + cL, uR + cR);
+              const V den0 = rL * (SL - uL) - rR * (SR - uR);  // < 0 unless both c are 0
+              const V den = simd::select(den0 < 0.0, den0, splat(-1e-300));
+              const V Ss = (pR - pL + rL * uL * (SL - uL) - rR * uR * (SR - uR)) / den;
+              const V Ps = simd::max(pL + rL * (SL - uL) * (Ss - uL), V{});
+              // Contact velocity: the pair's mean tangential velocity and normal speed S*.
+              const V mx = 0.5 * (A.vx + bvx), my = 0.5 * (A.vy + bvy);
+              const V mn = -(mx * ex + my * ey);
+              const V vsx = mx - (Ss - mn) * ex, vsy = my - (Ss - mn) * ey;
+              const V mm = A.m * bm;
+              sfx[part] += -mm * Ps * gx;
+              sfy[part] += -mm * Ps * gy;
+              // Heating per unit mass of a: the pair's total Q = F_a . (v_b - v_a) / m_a, a's
+              // share F_a . (v* - v_a) / m_a, clamped so that neither end cools by more than
+              // its allowance (the other end takes the rest); if the pair cools by more than
+              // both allowances, they share it in proportion to them.
+              const V q_all = -bm * Ps * (gx * (bvx - A.vx) + gy * (bvy - A.vy));
+              const V share = -bm * Ps * (gx * (vsx - A.vx) + gy * (vsy - A.vy));
+              const V lo = -splat(A.cool_allow), hi = q_all + b_allow;
+              const V both = simd::max(splat(A.cool_allow) + b_allow, tiny);
+              sdu[part] += simd::select(lo <= hi, simd::min(simd::max(share, lo), hi),
+                                        q_all * (splat(A.cool_allow) / both));
+              const V w = (A.vx - bvx) * ex + (A.vy - bvy) * ey;
+              const V wn = simd::min(w, V{});
+              svs[part] = simd::max(svs[part], active * (simd::max(splat(A.cs), bcs) - beta * wn));
+            }
+          s_.ax[i] = total(sfx) / A.m;
+          s_.ay[i] = total(sfy) / A.m;
+          s_.du[i] = total(sdu);
+          vsig_[i] = std::max(A.cs, total_max(svs));
+        }
+      },
+      256);
+}
+
 void GasDynamics::compute_density() {
   for (int attempt = 0;; ++attempt) {
     bool need_rebuild = false;
@@ -981,7 +1216,9 @@ void GasDynamics::compute_density() {
 void GasDynamics::compute_hydro_forces() {
   const double t1 = now_s();
   for_kernel(params_.kernel, [&](auto k) {
-    if (params_.gradient == GradientKind::iad)
+    if (params_.dissipation == Dissipation::riemann)
+      riemann_force_pass<decltype(k)>();
+    else if (params_.gradient == GradientKind::iad)
       force_pass<decltype(k), true>();
     else
       force_pass<decltype(k), false>();

@@ -57,8 +57,29 @@ enum class GradientKind {
   iad,
 };
 
+/// How shocks are captured.
+enum class Dissipation {
+  /// Artificial viscosity with the Cullen & Dehnen switch, plus artificial conductivity.
+  viscosity,
+  /// No artificial viscosity or conductivity: each pair's pressure is the star pressure P* of an
+  /// HLLC Riemann problem along the pair's line (Toro 2009, Sec. 10.4; wave speeds after Davis
+  /// 1988) between the two ends' states reconstructed linearly to the pair's midpoint, each
+  /// side's face value limited to lie between its own value and the pair mean; the force is
+  /// -m_a m_b P* times the pair vector of the pressure gradient (IAD or kernel), and a's heating
+  /// is F_a . (v* - v_a), v* the contact velocity (the work term of Godunov SPH, Inutsuka 2002,
+  /// J. Comput. Phys. 179:238, and of meshless finite mass, Hopkins 2015, MNRAS 450:53). The
+  /// ends' heating shares always sum to the pair's -F_a . v_ab (energy is conserved pair by
+  /// pair); an end whose share would cool it by more than riemann_cooling_cap of its u in this
+  /// step (shared over its neighbours) gives only that much, the other end the rest, which keeps
+  /// a cold end from being drained (our choice: without it the contact-velocity share drains the
+  /// expanding edge of the PETN charge to u = 0).
+  riemann,
+};
+
 struct SchemeParams {
   KernelKind kernel = KernelKind::cubic_spline;
+  Dissipation dissipation = Dissipation::viscosity;
+  double riemann_cooling_cap = 0.2;  ///< see Dissipation::riemann
   GradientKind gradient = GradientKind::iad;
   double eta = 1.2;                  ///< h = eta (m / rho)^(1/2)
   double h_tolerance = 1.0e-4;       ///< relative Newton tolerance on h
@@ -174,6 +195,8 @@ class GasDynamics {
  private:
   template <class K> void density_pass(bool& need_rebuild);
   template <class K, bool kIad> void force_pass();
+  template <class K>
+  void riemann_force_pass();
   void rebuild();
   void make_images();
   void refresh_image_kinematics();
@@ -244,6 +267,14 @@ class GasDynamics {
   std::vector<double> c00_, c01_, c11_;  ///< (1 - f) C (symmetric), real particles
   std::vector<double> blend_;            ///< f, the kernel-gradient share, real particles
   std::vector<double> scratch_ratio_;    ///< eigenvalue ratio of the IAD matrix, real
+  // Dissipation::riemann: gradients of rho and P and the velocity gradient (real particles),
+  // and the force pass's pack.
+  std::vector<double> grad_rho_x_, grad_rho_y_, grad_p_x_, grad_p_y_, gv00_, gv01_, gv10_, gv11_;
+  struct alignas(64) RiemannPack {
+    double x, y, vx, vy, inv_h, m, cs, p, rho, p_term, c00, c01, c11, grx, gry, gpx;
+    double gpy, g00, g01, g10, g11, cool_allow, pad0, pad1;
+  };
+  std::vector<RiemannPack> riemann_pack_;
 
   SolverStats stats_;
 };

@@ -52,6 +52,19 @@ SchemeParams read_scheme(const CaseNode& node) {
     p.alpha_decay = v->number_or("decay", p.alpha_decay, {0.0, 10.0, true, false});
   }
   p.alpha_u = sc->number_or("conductivity", p.alpha_u, between(0.0, 10.0));
+  if (sc->choice_or("dissipation", {"viscosity", "riemann"}, "viscosity") == "riemann") {
+    p.dissipation = Dissipation::riemann;
+    // The viscosity and the conductivity are not used: a value given for them would be lost.
+    for (const char* key : {"viscosity", "conductivity"})
+      if (sc->has(key))
+        sc->fail(key,
+                 "has no effect with \"dissipation\": \"riemann\" (the Riemann pair "
+                 "pressure replaces the artificial viscosity and conductivity); remove it");
+    p.riemann_cooling_cap =
+        sc->number_or("riemann_cooling_cap", p.riemann_cooling_cap, {0.0, 1.0, true, false});
+  } else if (sc->has("riemann_cooling_cap")) {
+    sc->fail("riemann_cooling_cap", "applies only with \"dissipation\": \"riemann\"");
+  }
   return p;
 }
 
@@ -480,6 +493,7 @@ nlohmann::json SphModule::describe() const {
   const SchemeParams& p = solver_->params();
   j["kernel"] = p.kernel == KernelKind::cubic_spline ? "cubic_spline" : "wendland_c2";
   j["gradient"] = p.gradient == GradientKind::iad ? "iad" : "kernel";
+  j["dissipation"] = p.dissipation == Dissipation::riemann ? "riemann" : "viscosity";
   j["h_factor"] = p.eta;
   j["h_max_m"] = solver_->h_max_m();
   j["critical_dt_s"] = solver_->critical_dt_s();
