@@ -28,6 +28,17 @@ TEST(SphCliDeterminism, SodSameHashOnOneAndTwoThreadsAndRerun) {
   EXPECT_NE(h2, other);
 }
 
+// The Riemann shock capturing ("dissipation": "riemann") is as thread-independent, and differs
+// from the viscosity scheme.
+TEST(SphCliDeterminism, RiemannSodSameHashOnOneAndTwoThreads) {
+  const std::string c = "configs/sph-sod-small.json",
+                    set = "--set time.end_s=0.05 --set modules.sph.scheme.dissipation=riemann";
+  const auto h1 = hash(run_case(c, 1, "sph-det-r1", set));
+  const auto h2 = hash(run_case(c, 2, "sph-det-r2", set));
+  EXPECT_EQ(h1, h2);
+  EXPECT_NE(h2, hash(run_case(c, 2, "sph-det-rv", "--set time.end_s=0.05")));
+}
+
 TEST(SphCliDeterminism, PetnSameHashOnOneAndTwoThreads) {
   const std::string c = "configs/sph-petn-vacuum.json", shorter = "--set time.end_s=0.05e-6";
   const auto s1 = run_case(c, 1, "sph-petn-1", shorter);
