@@ -1,5 +1,6 @@
 // Whole-case speed against error for the gas module
-// (bench_sph --table [--quick] [--only sod|sedov] [--repeat N] [--csv FILE]):
+// (bench_sph --table [--quick] [--only sod|sedov] [--repeat N] [--csv FILE]
+//  [--dissipation viscosity|riemann]):
 // Sod in a 2D strip (720 and 1440 particles along the tube and coarser), the cylindrical Sedov
 // blast (gamma = 1.4, E = 1, rho0 = 1, t = 0.1) at up to 10,000 particles, each on 1 and 2
 // threads, and gamma = 3 at the same three spacings on 2 threads. The two thread counts must give the same state hash (printed); the time per
@@ -67,9 +68,13 @@ std::unique_ptr<GasDynamics> run_timed(cases::Problem& pb, double t_end, Row& r)
   return g;
 }
 
+// The shock capturing of every row (--dissipation; the default scheme's unless given).
+Dissipation g_dissipation = Dissipation::viscosity;
+
 Row run_sod(int n_along, int threads) {
   tbb::global_control gc(tbb::global_control::max_allowed_parallelism, threads);
   SchemeParams p;
+  p.dissipation = g_dissipation;
   cases::TubeSpec t;
   t.n_along = n_along;
   cases::Problem pb = cases::shock_tube(t, p);
@@ -88,6 +93,7 @@ Row run_sod(int n_along, int threads) {
 Row run_sedov(int n_side, int threads, double gamma) {
   tbb::global_control gc(tbb::global_control::max_allowed_parallelism, threads);
   SchemeParams p;
+  p.dissipation = g_dissipation;
   cases::SedovSpec s;
   // gamma = 3 has the larger blast (R(0.1) = 0.513): a box of half-width 0.7 at the same spacing
   // keeps it clear of its periodic images.
@@ -122,7 +128,17 @@ int sph_table_main(int argc, char** argv) {
     if (std::strcmp(argv[k], "--only") == 0 && k + 1 < argc) only = argv[++k];
     if (std::strcmp(argv[k], "--csv") == 0 && k + 1 < argc) csv = argv[++k];
     if (std::strcmp(argv[k], "--repeat") == 0 && k + 1 < argc) repeat = std::atoi(argv[++k]);
+    if (std::strcmp(argv[k], "--dissipation") == 0 && k + 1 < argc) {
+      const std::string d = argv[++k];
+      if (d != "viscosity" && d != "riemann") {
+        std::fprintf(stderr, "bench_sph: --dissipation must be viscosity or riemann, got %s\n",
+                     d.c_str());
+        return 2;
+      }
+      g_dissipation = d == "riemann" ? Dissipation::riemann : Dissipation::viscosity;
+    }
   }
+  std::printf("dissipation: %s\n", g_dissipation == Dissipation::riemann ? "riemann" : "viscosity");
   std::vector<Row> rows;
   const std::vector<int> sod_n =
       quick ? std::vector<int>{180, 360} : std::vector<int>{180, 360, 720, 1440};
