@@ -1092,108 +1092,128 @@ void GasDynamics::riemann_force_pass() {
   rb::parallel_for_balanced(
       n,
       [&](std::size_t b0, std::size_t e0) {
-        std::vector<std::uint32_t> act;
-        for (std::size_t i = b0; i < e0; ++i) {
-          const RiemannPack& A = fp[i];
-          const std::uint32_t* list;
-          std::uint32_t na;
+        // Two particles at a time, their chunks interleaved (as force_pass): independent chains
+        // of dependent operations that the processor overlaps. Each particle's sums are the
+        // same as alone.
+        std::vector<std::uint32_t> act_a, act_b;
+        auto pairs_of = [&](std::size_t i, std::vector<std::uint32_t>& act, std::uint32_t& na) {
           if (pairs_valid) {
-            list = pair_rows + row_offset[i];
             na = pair_len[i];
-          } else {
-            // The row filtered to r < 2 max(h_a, h_b), as force_pass does.
-            act.clear();
-            for (std::uint32_t k = row_offset[i]; k < row_offset[i + 1]; ++k) {
-              const RiemannPack& B = fp[nbr[k]];
-              const double dx = A.x - B.x, dy = A.y - B.y;
-              const double ih = std::min(A.inv_h, B.inv_h);
-              if ((dx * dx + dy * dy) * (ih * ih) < kSupport * kSupport) act.push_back(nbr[k]);
-            }
-            while (act.size() % kLanes) act.push_back(dummy);
-            list = act.data();
-            na = static_cast<std::uint32_t>(act.size());
+            return pair_rows + row_offset[i];
           }
-          V sfx[kParts] = {}, sfy[kParts] = {}, sdu[kParts] = {}, svs[kParts] = {};
-          for (std::uint32_t k0 = 0; k0 < na; k0 += kLanes)
+          // The row filtered to r < 2 max(h_a, h_b), as force_pass does.
+          const RiemannPack& A = fp[i];
+          act.clear();
+          for (std::uint32_t k = row_offset[i]; k < row_offset[i + 1]; ++k) {
+            const RiemannPack& B = fp[nbr[k]];
+            const double dx = A.x - B.x, dy = A.y - B.y;
+            const double ih = std::min(A.inv_h, B.inv_h);
+            if ((dx * dx + dy * dy) * (ih * ih) < kSupport * kSupport) act.push_back(nbr[k]);
+          }
+          while (act.size() % kLanes) act.push_back(dummy);
+          na = static_cast<std::uint32_t>(act.size());
+          return static_cast<const std::uint32_t*>(act.data());
+        };
+        struct Sums {
+          V fx[kParts] = {}, fy[kParts] = {}, du[kParts] = {}, vs[kParts] = {};
+        };
+        auto chunk = [&](const RiemannPack& A, const std::uint32_t* idx, Sums& S, unsigned part)
+            __attribute__((always_inline)) {
+          V f[16], q[8];
+          gather16(fp, idx, f);
+          gather(fp, idx, 16, q[0], q[1], q[2], q[3]);
+          gather(fp, idx, 20, q[4], q[5], q[6], q[7]);
+          const V bx = f[0], by = f[1], bvx = f[2], bvy = f[3], b_ih = f[4], bm = f[5];
+          const V bcs = f[6], bp = f[7], brho = f[8], bpt = f[9], bc00 = f[10];
+          const V bc01 = f[11], bc11 = f[12], bgrx = f[13], bgry = f[14], bgpx = f[15];
+          const V bgpy = q[0], bg00 = q[1], bg01 = q[2], bg10 = q[3], bg11 = q[4];
+          const V b_allow = q[5];
+          const V dx = A.x - bx, dy = A.y - by;
+          const V r2 = dx * dx + dy * dy;
+          const V ih = simd::min(splat(A.inv_h), b_ih);
+          const V active =
+              simd::select((r2 * (ih * ih) < kSupport * kSupport) & (r2 > 0.0), splat(1.0), V{});
+          const V r = simd::sqrt(r2);
+          const V inv_r = simd::select(r2 > 0.0, 1.0 / r, V{});
+          const V ex = dx * inv_r, ey = dy * inv_r;  // from b to a; the normal a -> b is -e
+          const V fa = kernel_f_inv<K>(r, A.inv_h), fb = kernel_f_inv<K>(r, b_ih);
+          const V wa = kernel_w_inv<K>(r, A.inv_h), wb = kernel_w_inv<K>(r, b_ih);
+          // The pair vector: the pressure force is -m_a m_b P* (G_a + G_b).
+          const V gx = (-(A.c00 * dx + A.c01 * dy) * wa + A.p_term * fa * ex) +
+                       (-(bc00 * dx + bc01 * dy) * wb + bpt * fb * ex);
+          const V gy = (-(A.c01 * dx + A.c11 * dy) * wa + A.p_term * fa * ey) +
+                       (-(bc01 * dx + bc11 * dy) * wb + bpt * fb * ey);
+          // Face states at the midpoint (a moves by -d/2, b by +d/2), each limited to lie
+          // between its own value and the pair mean, so that the two never cross.
+          auto lim = [](V v, V own, V mean) {
+            return simd::min(simd::max(v, simd::min(own, mean)), simd::max(own, mean));
+          };
+          const V hx = 0.5 * dx, hy = 0.5 * dy;
+          const V rm = 0.5 * (A.rho + brho), pm = 0.5 * (A.p + bp);
+          const V rL = lim(A.rho - (A.grx * hx + A.gry * hy), splat(A.rho), rm);
+          const V rR = lim(brho + (bgrx * hx + bgry * hy), brho, rm);
+          const V pL = lim(A.p - (A.gpx * hx + A.gpy * hy), splat(A.p), pm);
+          const V pR = lim(bp + (bgpx * hx + bgpy * hy), bp, pm);
+          const V ua = -(A.vx * ex + A.vy * ey), ub = -(bvx * ex + bvy * ey);
+          const V um = 0.5 * (ua + ub);
+          const V vLx = A.vx - (A.g00 * hx + A.g01 * hy), vLy = A.vy - (A.g10 * hx + A.g11 * hy);
+          const V vRx = bvx + (bg00 * hx + bg01 * hy), vRy = bvy + (bg10 * hx + bg11 * hy);
+          const V uL = lim(-(vLx * ex + vLy * ey), ua, um);
+          const V uR = lim(-(vRx * ex + vRy * ey), ub, um);
+          // Face sound speeds: the particles' scaled by sqrt((P/rho)_face / (P/rho)).
+          const V tiny = splat(std::numeric_limits<double>::min());
+          const V cL = A.cs * simd::sqrt(pL / rL * (A.rho / simd::max(splat(A.p), tiny)));
+          const V cR = bcs * simd::sqrt(pR / rR * (brho / simd::max(bp, tiny)));
+          // HLLC star state (Toro 2009, Eqs. 10.37, 10.42) with Davis's wave speeds.
+          const V SL = simd::min(uL - cL, uR - cR), SR = simd::max(uL + cL, uR + cR);
+          const V den0 = rL * (SL - uL) - rR * (SR - uR);  // < 0 unless both c are 0
+          const V den = simd::select(den0 < 0.0, den0, splat(-1e-300));
+          const V Ss = (pR - pL + rL * uL * (SL - uL) - rR * uR * (SR - uR)) / den;
+          const V Ps = simd::max(pL + rL * (SL - uL) * (Ss - uL), V{});
+          // Contact velocity: the pair's mean tangential velocity and normal speed S*.
+          const V mx = 0.5 * (A.vx + bvx), my = 0.5 * (A.vy + bvy);
+          const V mn = -(mx * ex + my * ey);
+          const V vsx = mx - (Ss - mn) * ex, vsy = my - (Ss - mn) * ey;
+          const V mm = A.m * bm;
+          S.fx[part] += -mm * Ps * gx;
+          S.fy[part] += -mm * Ps * gy;
+          // Heating per unit mass of a: the pair's total Q = F_a . (v_b - v_a) / m_a, a's
+          // share F_a . (v* - v_a) / m_a, clamped so that neither end cools by more than
+          // its allowance (the other end takes the rest); if the pair cools by more than
+          // both allowances, they share it in proportion to them.
+          const V q_all = -bm * Ps * (gx * (bvx - A.vx) + gy * (bvy - A.vy));
+          const V share = -bm * Ps * (gx * (vsx - A.vx) + gy * (vsy - A.vy));
+          const V lo = -splat(A.cool_allow), hi = q_all + b_allow;
+          const V both = simd::max(splat(A.cool_allow) + b_allow, tiny);
+          S.du[part] += simd::select(lo <= hi, simd::min(simd::max(share, lo), hi),
+                                     q_all * (splat(A.cool_allow) / both));
+          const V w = (A.vx - bvx) * ex + (A.vy - bvy) * ey;
+          const V wn = simd::min(w, V{});
+          S.vs[part] = simd::max(S.vs[part], active * (simd::max(splat(A.cs), bcs) - beta * wn));
+        };
+        auto finish = [&](std::size_t i, const Sums& S) {
+          const RiemannPack& A = fp[i];
+          s_.ax[i] = total(S.fx) / A.m;
+          s_.ay[i] = total(S.fy) / A.m;
+          s_.du[i] = total(S.du);
+          vsig_[i] = std::max(A.cs, total_max(S.vs));
+        };
+        for (std::size_t i = b0; i < e0; i += 2) {
+          const bool two = i + 1 < e0;
+          std::uint32_t na_a = 0, na_b = 0;
+          const std::uint32_t* pa = pairs_of(i, act_a, na_a);
+          const std::uint32_t* pb = two ? pairs_of(i + 1, act_b, na_b) : pa;
+          const RiemannPack& A = fp[i];
+          const RiemannPack& B = fp[two ? i + 1 : i];
+          Sums sa, sb;
+          const std::uint32_t n_max = std::max(na_a, na_b);
+          for (std::uint32_t k = 0; k < n_max; k += kLanes)
             for (unsigned part = 0; part < kParts; ++part) {
-              const std::uint32_t* idx = list + k0 + part * kWidth;
-              V f[16], q[8];
-              gather16(fp, idx, f);
-              gather(fp, idx, 16, q[0], q[1], q[2], q[3]);
-              gather(fp, idx, 20, q[4], q[5], q[6], q[7]);
-              const V bx = f[0], by = f[1], bvx = f[2], bvy = f[3], b_ih = f[4], bm = f[5];
-              const V bcs = f[6], bp = f[7], brho = f[8], bpt = f[9], bc00 = f[10];
-              const V bc01 = f[11], bc11 = f[12], bgrx = f[13], bgry = f[14], bgpx = f[15];
-              const V bgpy = q[0], bg00 = q[1], bg01 = q[2], bg10 = q[3], bg11 = q[4];
-              const V b_allow = q[5];
-              const V dx = A.x - bx, dy = A.y - by;
-              const V r2 = dx * dx + dy * dy;
-              const V ih = simd::min(splat(A.inv_h), b_ih);
-              const V active = simd::select((r2 * (ih * ih) < kSupport * kSupport) & (r2 > 0.0),
-                                            splat(1.0), V{});
-              const V r = simd::sqrt(r2);
-              const V inv_r = simd::select(r2 > 0.0, 1.0 / r, V{});
-              const V ex = dx * inv_r, ey = dy * inv_r;  // from b to a; the normal a -> b is -e
-              const V fa = kernel_f_inv<K>(r, A.inv_h), fb = kernel_f_inv<K>(r, b_ih);
-              const V wa = kernel_w_inv<K>(r, A.inv_h), wb = kernel_w_inv<K>(r, b_ih);
-              // The pair vector: the pressure force is -m_a m_b P* (G_a + G_b).
-              const V gx = (-(A.c00 * dx + A.c01 * dy) * wa + A.p_term * fa * ex) +
-                           (-(bc00 * dx + bc01 * dy) * wb + bpt * fb * ex);
-              const V gy = (-(A.c01 * dx + A.c11 * dy) * wa + A.p_term * fa * ey) +
-                           (-(bc01 * dx + bc11 * dy) * wb + bpt * fb * ey);
-              // Face states at the midpoint (a moves by -d/2, b by +d/2), each limited to lie
-              // between its own value and the pair mean, so that the two never cross.
-              auto lim = [](V v, V own, V mean) {
-                return simd::min(simd::max(v, simd::min(own, mean)), simd::max(own, mean));
-              };
-              const V hx = 0.5 * dx, hy = 0.5 * dy;
-              const V rm = 0.5 * (A.rho + brho), pm = 0.5 * (A.p + bp);
-              const V rL = lim(A.rho - (A.grx * hx + A.gry * hy), splat(A.rho), rm);
-              const V rR = lim(brho + (bgrx * hx + bgry * hy), brho, rm);
-              const V pL = lim(A.p - (A.gpx * hx + A.gpy * hy), splat(A.p), pm);
-              const V pR = lim(bp + (bgpx * hx + bgpy * hy), bp, pm);
-              const V ua = -(A.vx * ex + A.vy * ey), ub = -(bvx * ex + bvy * ey);
-              const V um = 0.5 * (ua + ub);
-              const V vLx = A.vx - (A.g00 * hx + A.g01 * hy),
-                      vLy = A.vy - (A.g10 * hx + A.g11 * hy);
-              const V vRx = bvx + (bg00 * hx + bg01 * hy), vRy = bvy + (bg10 * hx + bg11 * hy);
-              const V uL = lim(-(vLx * ex + vLy * ey), ua, um);
-              const V uR = lim(-(vRx * ex + vRy * ey), ub, um);
-              // Face sound speeds: the particles' scaled by sqrt((P/rho)_face / (P/rho)).
-              const V tiny = splat(std::numeric_limits<double>::min());
-              const V cL = A.cs * simd::sqrt(pL / rL * (A.rho / simd::max(splat(A.p), tiny)));
-              const V cR = bcs * simd::sqrt(pR / rR * (brho / simd::max(bp, tiny)));
-              // HLLC star state (Toro 2009, Eqs. 10.37, 10.42) with Davis's wave speeds.
-              const V SL = simd::min(uL - cL, uR - cR), SR = simd::max(uL + cL, uR + cR);
-              const V den0 = rL * (SL - uL) - rR * (SR - uR);  // < 0 unless both c are 0
-              const V den = simd::select(den0 < 0.0, den0, splat(-1e-300));
-              const V Ss = (pR - pL + rL * uL * (SL - uL) - rR * uR * (SR - uR)) / den;
-              const V Ps = simd::max(pL + rL * (SL - uL) * (Ss - uL), V{});
-              // Contact velocity: the pair's mean tangential velocity and normal speed S*.
-              const V mx = 0.5 * (A.vx + bvx), my = 0.5 * (A.vy + bvy);
-              const V mn = -(mx * ex + my * ey);
-              const V vsx = mx - (Ss - mn) * ex, vsy = my - (Ss - mn) * ey;
-              const V mm = A.m * bm;
-              sfx[part] += -mm * Ps * gx;
-              sfy[part] += -mm * Ps * gy;
-              // Heating per unit mass of a: the pair's total Q = F_a . (v_b - v_a) / m_a, a's
-              // share F_a . (v* - v_a) / m_a, clamped so that neither end cools by more than
-              // its allowance (the other end takes the rest); if the pair cools by more than
-              // both allowances, they share it in proportion to them.
-              const V q_all = -bm * Ps * (gx * (bvx - A.vx) + gy * (bvy - A.vy));
-              const V share = -bm * Ps * (gx * (vsx - A.vx) + gy * (vsy - A.vy));
-              const V lo = -splat(A.cool_allow), hi = q_all + b_allow;
-              const V both = simd::max(splat(A.cool_allow) + b_allow, tiny);
-              sdu[part] += simd::select(lo <= hi, simd::min(simd::max(share, lo), hi),
-                                        q_all * (splat(A.cool_allow) / both));
-              const V w = (A.vx - bvx) * ex + (A.vy - bvy) * ey;
-              const V wn = simd::min(w, V{});
-              svs[part] = simd::max(svs[part], active * (simd::max(splat(A.cs), bcs) - beta * wn));
+              if (k < na_a) chunk(A, pa + k + part * kWidth, sa, part);
+              if (k < na_b) chunk(B, pb + k + part * kWidth, sb, part);
             }
-          s_.ax[i] = total(sfx) / A.m;
-          s_.ay[i] = total(sfy) / A.m;
-          s_.du[i] = total(sdu);
-          vsig_[i] = std::max(A.cs, total_max(svs));
+          finish(i, sa);
+          if (two) finish(i + 1, sb);
         }
       },
       256);
