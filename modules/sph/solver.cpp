@@ -1183,8 +1183,11 @@ void GasDynamics::riemann_force_pass() {
           // both allowances, they share it in proportion to them.
           const V q_all = -bm * Ps * (gx * (bvx - A.vx) + gy * (bvy - A.vy));
           const V share = -bm * Ps * (gx * (vsx - A.vx) + gy * (vsy - A.vy));
-          const V lo = -splat(A.cool_allow), hi = q_all + b_allow;
-          const V both = simd::max(splat(A.cool_allow) + b_allow, tiny);
+          // b's allowance in a's units (per unit mass of a), so that the clamp holds the
+          // energies: m_a share_a + m_b share_b = m_a q_all for any masses.
+          const V b_allow_a = b_allow * (bm / A.m);
+          const V lo = -splat(A.cool_allow), hi = q_all + b_allow_a;
+          const V both = simd::max(splat(A.cool_allow) + b_allow_a, tiny);
           S.du[part] += simd::select(lo <= hi, simd::min(simd::max(share, lo), hi),
                                      q_all * (splat(A.cool_allow) / both));
           const V w = (A.vx - bvx) * ex + (A.vy - bvy) * ey;

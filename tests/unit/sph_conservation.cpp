@@ -60,6 +60,36 @@ TEST(SphConservation, MomentumAndEnergyRatesVanishPairwise) {
   }
 }
 
+// The Riemann shock capturing (SchemeParams::dissipation): its pair terms are antisymmetric in
+// exact arithmetic (not bit for bit, as the viscosity scheme's are), so the rates vanish to
+// round-off; checked at the initial state and inside a step, where the cooling cap is active
+// (a step's stages up to the forces, so that the velocities are those the forces used).
+TEST(SphConservation, RiemannRatesVanishToRoundOff) {
+  for (const KernelKind k : {KernelKind::cubic_spline, KernelKind::wendland_c2})
+    for (const GradientKind gk : {GradientKind::iad, GradientKind::kernel}) {
+      GasStore s = random_cloud(400, 42);
+      SchemeParams p;
+      p.kernel = k;
+      p.eta = k == KernelKind::cubic_spline ? 1.2 : 1.6;
+      p.gradient = gk;
+      p.dissipation = Dissipation::riemann;
+      GasDynamics g(s, {IdealGas{1.4}, IdealGas{5.0 / 3.0}}, p, Boundaries{});
+      g.initialise();
+      for (int stage = 0; stage < 2; ++stage) {
+        if (stage == 1) {
+          g.predict(g.critical_dt_s());
+          g.update_neighbours();
+          g.compute_forces();
+        }
+        const Rates r = rates(s);
+        EXPECT_LT(std::abs(r.dpx), 1e-13 * r.scale_p) << stage;
+        EXPECT_LT(std::abs(r.dpy), 1e-13 * r.scale_p) << stage;
+        EXPECT_LT(std::abs(r.dE), 1e-13 * r.scale_e) << stage;
+        EXPECT_GT(r.scale_e, 0.0);
+      }
+    }
+}
+
 // With periodic images the pair terms across the boundary are computed from shifted
 // coordinates, so the cancellation is to round-off of the shifted differences only.
 TEST(SphConservation, PeriodicBoxConservesToRoundOff) {
