@@ -439,6 +439,33 @@ inline std::array<double, 8> totals8(const V (&a)[N][8]) {
   return t;
 }
 
+/// The row loop of both force passes: particles [b0, e0) two at a time, their chunks
+/// interleaved (independent chains of dependent operations, which the processor overlaps);
+/// pairs_of(i, scratch, n) gives particle i's pair list and its length, chunk(A, idx, sums,
+/// part) adds one chunk part, finish(i, sums) stores the totals. Each particle's sums are the
+/// same as alone.
+template <class Sums, class Pack, class PairsOf, class Chunk, class Finish>
+inline void interleaved_rows(const Pack* fp, std::size_t b0, std::size_t e0,
+                             std::vector<std::uint32_t>& act_a, std::vector<std::uint32_t>& act_b,
+                             PairsOf&& pairs_of, Chunk&& chunk, Finish&& finish) {
+  for (std::size_t i = b0; i < e0; i += 2) {
+    const bool two = i + 1 < e0;
+    std::uint32_t na_a = 0, na_b = 0;
+    const std::uint32_t* pa = pairs_of(i, act_a, na_a);
+    const std::uint32_t* pb = two ? pairs_of(i + 1, act_b, na_b) : pa;
+    const Pack& A = fp[i];
+    const Pack& B = fp[two ? i + 1 : i];
+    Sums sa, sb;
+    const std::uint32_t n_max = std::max(na_a, na_b);
+    for (std::uint32_t k = 0; k < n_max; k += kParts * kWidth)  // GasDynamics::kLanes
+      for (unsigned part = 0; part < kParts; ++part) {
+        if (k < na_a) chunk(A, pa + k + part * kWidth, sa, part);
+        if (k < na_b) chunk(B, pb + k + part * kWidth, sb, part);
+      }
+    finish(i, sa);
+    if (two) finish(i + 1, sb);
+  }
+}
 }  // namespace
 
 // Density, h, Omega and velocity gradients for every real particle (P12 Sec. 2.4), then the
@@ -986,23 +1013,7 @@ void GasDynamics::force_pass() {
           na = compact(i, act);
           return static_cast<const std::uint32_t*>(act.data());
         };
-        for (std::size_t i = b0; i < e0; i += 2) {
-          const bool two = i + 1 < e0;
-          std::uint32_t na_a = 0, na_b = 0;
-          const std::uint32_t* pa = pairs_of(i, act_a, na_a);
-          const std::uint32_t* pb = two ? pairs_of(i + 1, act_b, na_b) : pa;
-          const ForcePack& A = fp[i];
-          const ForcePack& B = fp[two ? i + 1 : i];
-          Sums sa, sb;
-          const std::uint32_t n_max = std::max(na_a, na_b);
-          for (std::uint32_t k = 0; k < n_max; k += kLanes)
-            for (unsigned part = 0; part < kParts; ++part) {
-              if (k < na_a) chunk(A, pa + k + part * kWidth, sa, part);
-              if (k < na_b) chunk(B, pb + k + part * kWidth, sb, part);
-            }
-          finish(i, sa);
-          if (two) finish(i + 1, sb);
-        }
+        interleaved_rows<Sums>(fp, b0, e0, act_a, act_b, pairs_of, chunk, finish);
       },
       256);
 }
@@ -1201,23 +1212,7 @@ void GasDynamics::riemann_force_pass() {
           s_.du[i] = total(S.du);
           vsig_[i] = std::max(A.cs, total_max(S.vs));
         };
-        for (std::size_t i = b0; i < e0; i += 2) {
-          const bool two = i + 1 < e0;
-          std::uint32_t na_a = 0, na_b = 0;
-          const std::uint32_t* pa = pairs_of(i, act_a, na_a);
-          const std::uint32_t* pb = two ? pairs_of(i + 1, act_b, na_b) : pa;
-          const RiemannPack& A = fp[i];
-          const RiemannPack& B = fp[two ? i + 1 : i];
-          Sums sa, sb;
-          const std::uint32_t n_max = std::max(na_a, na_b);
-          for (std::uint32_t k = 0; k < n_max; k += kLanes)
-            for (unsigned part = 0; part < kParts; ++part) {
-              if (k < na_a) chunk(A, pa + k + part * kWidth, sa, part);
-              if (k < na_b) chunk(B, pb + k + part * kWidth, sb, part);
-            }
-          finish(i, sa);
-          if (two) finish(i + 1, sb);
-        }
+        interleaved_rows<Sums>(fp, b0, e0, act_a, act_b, pairs_of, chunk, finish);
       },
       256);
 }
