@@ -439,6 +439,29 @@ inline std::array<double, 8> totals8(const V (&a)[N][8]) {
   return t;
 }
 
+/// Particle i's row filtered to the pairs within either support, r < 2 max(h_a, h_b) (from the
+/// reach pack's x, y, 1/h), padded to whole chunks with the dummy; returns the count. The force
+/// passes use it when an h outgrew the density pass's pair lists.
+template <class Reach>
+inline std::uint32_t compact_row(const Reach* rp, const std::uint32_t* nbr,
+                                 const std::uint32_t* row_offset, std::size_t i,
+                                 std::uint32_t dummy, std::vector<std::uint32_t>& act) {
+  constexpr std::uint32_t lanes = kParts * kWidth;  // GasDynamics::kLanes
+  act.resize(row_offset[i + 1] - row_offset[i] + lanes);
+  std::uint32_t na = 0;
+  const Reach& Ar = rp[i];
+  for (std::uint32_t k = row_offset[i]; k < row_offset[i + 1]; k += kWidth) {
+    V bx, by, b_ih, unused;
+    gather(rp, nbr + k, 0, bx, by, b_ih, unused);
+    const V dx = Ar.x - bx, dy = Ar.y - by;
+    const V ih = simd::min(splat(Ar.inv_h), b_ih);
+    na += simd::compress((dx * dx + dy * dy) * (ih * ih) < kSupport * kSupport, nbr + k,
+                         act.data() + na);
+  }
+  while (na % lanes) act[na++] = dummy;
+  return na;
+}
+
 /// The row loop of both force passes: particles [b0, e0) two at a time, their chunks
 /// interleaved (independent chains of dependent operations, which the processor overlaps);
 /// pairs_of(i, scratch, n) gives particle i's pair list and its length, chunk(A, idx, sums,
@@ -919,21 +942,6 @@ void GasDynamics::force_pass() {
         // that interacts is evaluated from both ends; a listed pair beyond both supports adds
         // exact zeros (W = F = 0 there, and v_sig is masked).
         std::vector<std::uint32_t> act_a, act_b;  // interacting neighbours, padded to whole lanes
-        auto compact = [&](std::size_t i, std::vector<std::uint32_t>& act) {
-          act.resize(row_offset[i + 1] - row_offset[i] + kLanes);
-          std::uint32_t na = 0;
-          const ReachPack& Ar = rp[i];
-          for (std::uint32_t k = row_offset[i]; k < row_offset[i + 1]; k += kWidth) {
-            V bx, by, b_ih, unused;
-            gather(rp, nbr + k, 0, bx, by, b_ih, unused);
-            const V dx = Ar.x - bx, dy = Ar.y - by;
-            const V ih = simd::min(splat(Ar.inv_h), b_ih);
-            na += simd::compress((dx * dx + dy * dy) * (ih * ih) < kSupport2, nbr + k,
-                                 act.data() + na);
-          }
-          while (na % kLanes) act[na++] = dummy;
-          return na;
-        };
         struct Sums {
           V fx[kParts] = {}, fy[kParts] = {}, du[kParts] = {}, vs[kParts] = {};
         };
@@ -1010,12 +1018,29 @@ void GasDynamics::force_pass() {
             na = pair_len[i];
             return pair_rows + row_offset[i];
           }
-          na = compact(i, act);
+          na = compact_row(rp, nbr, row_offset, i, dummy, act);
           return static_cast<const std::uint32_t*>(act.data());
         };
         interleaved_rows<Sums>(fp, b0, e0, act_a, act_b, pairs_of, chunk, finish);
       },
       256);
+}
+
+// The reach pack (x, y, 1/h) of the real particles, their images and the dummy, for
+// compact_row; force_pass writes it with its own pack, the Riemann pass only when it needs it.
+void GasDynamics::fill_reach_pack() {
+  const std::size_t n = s_.count, nt = s_.total();
+  rpack_.resize(nt + 1);
+  rb::parallel_for(n, [&](std::size_t b, std::size_t e) {
+    for (std::size_t j = b; j < e; ++j) rpack_[j] = {s_.x[j], s_.y[j], 1.0 / s_.h[j], 0.0};
+  });
+  rb::parallel_for(images_.size(), [&](std::size_t b, std::size_t e) {
+    for (std::size_t k = b; k < e; ++k) {
+      const std::size_t g = n + k;
+      rpack_[g] = {s_.x[g], s_.y[g], rpack_[images_[k].source].inv_h, 0.0};
+    }
+  });
+  rpack_[nt] = {kFar, kFar, 1.0, 0.0};
 }
 
 // Dissipation::riemann (see solver.hpp): the pair's pressure P* from an HLLC Riemann problem
@@ -1099,7 +1124,10 @@ void GasDynamics::riemann_force_pass() {
   const std::uint32_t* pair_rows = pairs_.data();
   const std::uint32_t* pair_len = pairs_len_.data();
   const double beta = params_.beta;
-  if (!pairs_valid) ++stats_.force_row_filters;
+  if (!pairs_valid) {
+    ++stats_.force_row_filters;
+    fill_reach_pack();
+  }
   rb::parallel_for_balanced(
       n,
       [&](std::size_t b0, std::size_t e0) {
@@ -1112,17 +1140,7 @@ void GasDynamics::riemann_force_pass() {
             na = pair_len[i];
             return pair_rows + row_offset[i];
           }
-          // The row filtered to r < 2 max(h_a, h_b), as force_pass does.
-          const RiemannPack& A = fp[i];
-          act.clear();
-          for (std::uint32_t k = row_offset[i]; k < row_offset[i + 1]; ++k) {
-            const RiemannPack& B = fp[nbr[k]];
-            const double dx = A.x - B.x, dy = A.y - B.y;
-            const double ih = std::min(A.inv_h, B.inv_h);
-            if ((dx * dx + dy * dy) * (ih * ih) < kSupport * kSupport) act.push_back(nbr[k]);
-          }
-          while (act.size() % kLanes) act.push_back(dummy);
-          na = static_cast<std::uint32_t>(act.size());
+          na = compact_row(rpack_.data(), nbr, row_offset, i, dummy, act);
           return static_cast<const std::uint32_t*>(act.data());
         };
         struct Sums {

@@ -197,6 +197,7 @@ class GasDynamics {
   template <class K, bool kIad> void force_pass();
   template <class K>
   void riemann_force_pass();
+  void fill_reach_pack();
   void rebuild();
   void make_images();
   void refresh_image_kinematics();

@@ -12,6 +12,7 @@
 #include "modules/sph/cases.hpp"
 #include "modules/sph/diagnostics.hpp"
 #include "modules/sph/exact/sedov.hpp"
+#include "support/sph_tube.hpp"
 
 namespace rb::sph {
 namespace {
@@ -22,23 +23,8 @@ SchemeParams riemann() {
   return p;
 }
 
-struct TubeRun {
-  diag::TubeErrors err;
-  Totals t0, t1;
-  std::string health;
-};
-
-TubeRun run_tube(const cases::TubeSpec& spec, double t_end, double window, SchemeParams p) {
-  cases::Problem pb = cases::shock_tube(spec, p);
-  auto g = cases::make_solver(pb);
-  TubeRun r;
-  r.t0 = g->totals();
-  r.health = cases::run_to(*g, t_end).error;
-  r.t1 = g->totals();
-  const exact::RiemannSolution ex(spec.left, spec.right, spec.gamma);
-  r.err = diag::tube_errors(pb.store, ex, g->time_s(), spec.x0, spec.x0 - window, spec.x0 + window);
-  return r;
-}
+using test::run_tube;
+using test::TubeRun;
 
 // Sod at 180 and 360 along the tube. Measured L1 (riemann / viscosity): 0.00575 / 0.00618
 // at 180, 0.00314 / 0.00342 at 360 (0.00175 / 0.00193 at 720, a driver run). Checked: the
@@ -63,7 +49,9 @@ TEST(SphRiemann, SodIsMoreAccurateThanTheViscositySchemeAndConverges) {
     EXPECT_LT(r.err.overshoot_rho, 0.05);
     EXPECT_LT(r.err.overshoot_u, 0.05);
     EXPECT_LT(r.err.particle_excess_u, 0.05);
-    if (prev > 0.0) EXPECT_GT(std::log2(prev / r.err.l1_rho), 0.6);
+    if (prev > 0.0) {
+      EXPECT_GT(std::log2(prev / r.err.l1_rho), 0.6);
+    }
     prev = r.err.l1_rho;
     EXPECT_EQ(r.t1.mass_kg, r.t0.mass_kg);
     EXPECT_LT(std::abs(r.t1.energy_j() / r.t0.energy_j() - 1.0), 1e-4);

@@ -8,31 +8,13 @@
 
 #include "modules/sph/cases.hpp"
 #include "modules/sph/diagnostics.hpp"
+#include "support/sph_tube.hpp"
 
 namespace rb::sph {
 namespace {
 
-struct TubeRun {
-  diag::TubeErrors err;
-  Totals t0, t1;
-  std::string health;
-  std::size_t particles;
-};
-
-TubeRun run_tube(const cases::TubeSpec& spec, double t_end, double window = 0.4) {
-  SchemeParams p;
-  cases::Problem pb = cases::shock_tube(spec, p);
-  auto g = cases::make_solver(pb);
-  TubeRun r;
-  r.t0 = g->totals();
-  const cases::RunResult rr = cases::run_to(*g, t_end);
-  r.health = rr.error;
-  r.t1 = g->totals();
-  const exact::RiemannSolution ex(spec.left, spec.right, spec.gamma);
-  r.err = diag::tube_errors(pb.store, ex, g->time_s(), spec.x0, spec.x0 - window, spec.x0 + window);
-  r.particles = pb.store.count;
-  return r;
-}
+using test::run_tube;
+using test::TubeRun;
 
 // Sod (gamma = 1.4; rho, p = 1, 1 | 0.125, 0.1; t = 0.2), L1 of density over -0.4 <= x <= 0.4
 // at 90, 180, 360 particles along the tube. Bounds: the measured values (0.0104, 0.0062, 0.0034

@@ -112,33 +112,37 @@ TEST(SphRows, ForcePassFiltersTheRowsWhenHOutgrowsTheDensityPassPairs) {
 // The two ways the force pass finds its pairs give the same forces: mid-way through a shock
 // tube, the forces from the density pass's lists against those from the rows filtered anew,
 // on the same state (predict(0) changes nothing but retires the lists). Only the order of the
-// sums differs, so they agree to round-off.
+// sums differs, so they agree to round-off. Both shock capturings (each has its own force pass).
 TEST(SphRows, SharedListsAndFilteredRowsGiveTheSameForces) {
-  cases::Problem pb = cases::shock_tube(small_tube(), SchemeParams{});
-  auto g = cases::make_solver(pb);
-  for (int k = 0; k < 20; ++k) g->step(g->critical_dt_s());
-  const GasStore& s = g->store();
-  g->predict(0.0);
-  g->compute_forces();  // the density pass's lists
-  const std::int64_t filters = g->stats().force_row_filters;
-  const std::vector<double> ax(s.ax.begin(), s.ax.begin() + s.count);
-  const std::vector<double> ay(s.ay.begin(), s.ay.begin() + s.count);
-  const std::vector<double> du(s.du.begin(), s.du.begin() + s.count);
-  g->predict(0.0);
-  g->compute_hydro_forces();
-  EXPECT_EQ(g->stats().force_row_filters, filters + 1);
-  double a_scale = 0, u_scale = 0, a_diff = 0, u_diff = 0;
-  for (std::size_t i = 0; i < s.count; ++i) {
-    a_scale = std::max(a_scale, std::hypot(ax[i], ay[i]));
-    u_scale = std::max(u_scale, std::abs(du[i]));
-    a_diff = std::max(a_diff, std::hypot(s.ax[i] - ax[i], s.ay[i] - ay[i]));
-    u_diff = std::max(u_diff, std::abs(s.du[i] - du[i]));
+  for (const Dissipation d : {Dissipation::viscosity, Dissipation::riemann}) {
+    SchemeParams p;
+    p.dissipation = d;
+    cases::Problem pb = cases::shock_tube(small_tube(), p);
+    auto g = cases::make_solver(pb);
+    for (int k = 0; k < 20; ++k) g->step(g->critical_dt_s());
+    const GasStore& s = g->store();
+    g->predict(0.0);
+    g->compute_forces();  // the density pass's lists
+    const std::int64_t filters = g->stats().force_row_filters;
+    const std::vector<double> ax(s.ax.begin(), s.ax.begin() + s.count);
+    const std::vector<double> ay(s.ay.begin(), s.ay.begin() + s.count);
+    const std::vector<double> du(s.du.begin(), s.du.begin() + s.count);
+    g->predict(0.0);
+    g->compute_hydro_forces();
+    EXPECT_EQ(g->stats().force_row_filters, filters + 1);
+    double a_scale = 0, u_scale = 0, a_diff = 0, u_diff = 0;
+    for (std::size_t i = 0; i < s.count; ++i) {
+      a_scale = std::max(a_scale, std::hypot(ax[i], ay[i]));
+      u_scale = std::max(u_scale, std::abs(du[i]));
+      a_diff = std::max(a_diff, std::hypot(s.ax[i] - ax[i], s.ay[i] - ay[i]));
+      u_diff = std::max(u_diff, std::abs(s.du[i] - du[i]));
+    }
+    std::printf("largest |a| %.3e, difference %.3e; largest |du/dt| %.3e, difference %.3e\n",
+                a_scale, a_diff, u_scale, u_diff);
+    EXPECT_GT(a_scale, 0.0);
+    EXPECT_LT(a_diff, 1e-12 * a_scale);
+    EXPECT_LT(u_diff, 1e-12 * u_scale);
   }
-  std::printf("largest |a| %.3e, difference %.3e; largest |du/dt| %.3e, difference %.3e\n", a_scale,
-              a_diff, u_scale, u_diff);
-  EXPECT_GT(a_scale, 0.0);
-  EXPECT_LT(a_diff, 1e-12 * a_scale);
-  EXPECT_LT(u_diff, 1e-12 * u_scale);
 }
 
 TEST(SphRows, RowsStayCompleteInAShockTube) {
