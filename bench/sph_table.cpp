@@ -1,12 +1,13 @@
 // Whole-case speed against error for the gas module
-// (bench_sph --table [--quick] [--only sod|sedov] [--repeat N] [--csv FILE]
+// (bench_sph --table [--quick] [--only sod|sedov|gresho] [--repeat N] [--csv FILE]
 //  [--dissipation viscosity|riemann] [--kernel cubic_spline|wendland_c2]):
 // Sod in a 2D strip (720 and 1440 particles along the tube and coarser), the cylindrical Sedov
 // blast (gamma = 1.4, E = 1, rho0 = 1, t = 0.1) at up to 10,000 particles, each on 1 and 2
-// threads, and gamma = 3 at the same three spacings on 2 threads. The two thread counts must give
-// the same state hash (printed); the time per particle-step is the stepping wall time over (gas
-// particles x steps), and beside it the process CPU time (all threads) over the same, which a
-// loaded machine inflates less. With
+// threads, and gamma = 3 at the same three spacings on 2 threads; with --only gresho instead, the
+// Gresho-Chan vortex at 32, 64 and 128 particles per unit length on 1 and 2 threads. The two thread
+// counts must give the same state hash (printed); the time per particle-step is the stepping wall
+// time over (gas particles x steps), and beside it the process CPU time (all threads) over the
+// same, which a loaded machine inflates less. With
 // --repeat N each row is run N times and the fastest run is reported; every rerun must give the
 // same state hash (else the table exits with status 1).
 #include <tbb/global_control.h>
@@ -128,6 +129,26 @@ Row run_sedov(int n_side, int threads, double gamma) {
   return r;
 }
 
+// The Gresho-Chan vortex to t = 1 (0.8 of a turn at its peak, r = 0.2, where the period is
+// 0.4 pi): steady, so every change is the scheme's error.
+Row run_gresho(int n_side, int threads) {
+  tbb::global_control gc(tbb::global_control::max_allowed_parallelism, threads);
+  const SchemeParams p = scheme();
+  cases::GreshoSpec s;
+  s.n_side = n_side;
+  cases::Problem pb = cases::gresho(s, p);
+  Row r{.name = "gresho", .resolution = n_side, .threads = threads};
+  const double l0 = diag::vortex_errors(pb.store, 1.0 / n_side).angular_momentum;
+  run_timed(pb, 1.0, r);
+  const diag::VortexErrors e = diag::vortex_errors(pb.store, 1.0 / n_side);
+  r.l1 = e.l1_v_phi;
+  r.l1_particle = e.v_r_rms;
+  r.extra1 = e.peak_v_phi;
+  r.extra2 = e.alpha_mean;
+  r.extra3 = e.angular_momentum / l0 - 1.0;
+  return r;
+}
+
 // A two-way option's value: false for `first`, true for `second`; anything else is reported
 // (naming the choices) and gives no value.
 std::optional<bool> pick(const char* option, const char* value, const char* first,
@@ -212,13 +233,21 @@ int sph_table_main(int argc, char** argv) {
       for (int t : {1, 2}) emit(best_of([&] { return run_sedov(n, t, 1.4); }));
   if (!quick && (only.empty() || only == "sedov"))
     for (int n : sedov_n) emit(best_of([&] { return run_sedov(n, 2, 3.0); }));
+  // The vortex only when asked for (--only gresho): the full table's rows stay those of the
+  // shock problems.
+  if (only == "gresho")
+    for (int n : quick ? std::vector<int>{32} : std::vector<int>{32, 64, 128})
+      for (int t : {1, 2}) emit(best_of([&] { return run_gresho(n, t); }));
   std::printf(
       "columns: sod: L1alt = particle-mean L1, x1 = density overshoot, x2 = velocity "
       "overshoot (relative to the post-shock state, cross-section means), x3 = largest "
       "single-particle velocity excess (lattice noise); sedov (res = particles per unit length; "
       "gamma = 3 in a box of half-width 0.7): "
       "L1alt = radial-profile L1, x1 = peak density of the binned profile, x2 = R_moment / "
-      "R_exact - 1, x3 = R_front (half peak) / R_exact - 1; ns:nbr, ns:rho, ns:frc = wall "
+      "R_exact - 1, x3 = R_front (half peak) / R_exact - 1; gresho (res = particles per unit "
+      "length, t = 1): L1rho = L1 of v_phi, L1alt = rms radial velocity, x1 = peak of the "
+      "binned v_phi (exact 1), x2 = mean alpha over r < 0.4, x3 = angular momentum change; ns:nbr, "
+      "ns:rho, ns:frc = wall "
       "ns per particle-step in neighbour rebuilds, the density/h solve and the force pass; "
       "rebld = rebuilds\n");
   if (FILE* f = std::fopen(csv.c_str(), "w")) {

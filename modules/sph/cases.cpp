@@ -5,6 +5,7 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "modules/sph/exact/gresho.hpp"
 #include "modules/sph/initial_conditions.hpp"
 
 namespace rb::sph::cases {
@@ -133,6 +134,50 @@ Problem sedov(const SedovSpec& s, const SchemeParams& params) {
   pb.initial_r2_m2.resize(pb.store.count);
   for (std::size_t i = 0; i < pb.store.count; ++i)
     pb.initial_r2_m2[pb.store.id[i]] = pb.store.x[i] * pb.store.x[i] + pb.store.y[i] * pb.store.y[i];
+  pb.bounds.x = {BoundaryKind::periodic, -a, a};
+  pb.bounds.y = {BoundaryKind::periodic, -a, a};
+  return pb;
+}
+
+Problem gresho(const GreshoSpec& g, const SchemeParams& params) {
+  Problem pb;
+  pb.params = params;
+  pb.eos = {IdealGas{g.gamma}};
+  constexpr double a = 0.5, rho0 = 1.0;
+  ic::Points pts;
+  bool hex = false;
+  double dx = 2 * a / g.n_side, dy = dx;
+  if (g.layout == Layout::hex) {
+    hex = true;
+    int rows = static_cast<int>(std::lround(2 * a / (dx * std::sqrt(3.0) / 2.0)));
+    rows += rows % 2;
+    dy = 2 * a / rows;
+    pts = ic::hex_lattice(-a, a, -a, a, g.n_side, rows);
+  } else if (g.layout == Layout::square) {
+    pts = ic::square_lattice(-a, a, -a, a, g.n_side, g.n_side);
+  } else {
+    pts = ic::relaxed_box(-a, a, -a, a, g.n_side * g.n_side, 4242u);
+  }
+  double m, h;
+  if (g.layout == Layout::glass) {
+    m = rho0 * pts.area_per_point_m2;
+    h = params.eta * std::sqrt(m / rho0);
+  } else {
+    ic::lattice_consistent_mass(params.kernel, dx, dy, hex, rho0, params.eta, m, h);
+  }
+  const double gm1 = g.gamma - 1.0;
+  ic::add_particles(pb.store, pts, m, h, [gm1](double x, double y) {
+    return exact::gresho_pressure(std::hypot(x, y)) / (gm1 * rho0);
+  });
+  GasStore& s = pb.store;
+  for (std::size_t i = 0; i < s.count; ++i) {
+    const double r = std::hypot(s.x[i], s.y[i]);
+    if (r == 0.0) continue;
+    const double v = exact::gresho_v_phi(r);
+    s.vx[i] = -v * s.y[i] / r;
+    s.vy[i] = v * s.x[i] / r;
+  }
+  pb.initial_pressure = [](double x, double y) { return exact::gresho_pressure(std::hypot(x, y)); };
   pb.bounds.x = {BoundaryKind::periodic, -a, a};
   pb.bounds.y = {BoundaryKind::periodic, -a, a};
   return pb;

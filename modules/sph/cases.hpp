@@ -86,6 +86,17 @@ struct SedovSpec {
 };
 Problem sedov(const SedovSpec& spec, const SchemeParams& params);
 
+/// The Gresho-Chan vortex (exact/gresho.hpp): rho = 1 in the periodic box [-1/2, 1/2]^2, the
+/// vortex's v_phi and P(r) at the origin, n_side particles per unit length (hex: n_side per row
+/// and the nearest even row count), lattice-consistent masses; u is set from P(r) with the SPH
+/// density (Problem::initial_pressure). Steady: the exact solution at any t is the start.
+struct GreshoSpec {
+  double gamma = 5.0 / 3.0;
+  int n_side = 64;
+  Layout layout = Layout::hex;
+};
+Problem gresho(const GreshoSpec& spec, const SchemeParams& params);
+
 /// PETN charge of the paper (Lanari & Fakhimi 2015, Sec. 2.2): n particles in a disc of diameter
 /// 1.65 mm, rho = 1320 kg/m^3, u = 5.73 MJ/kg, gamma = 3, in vacuum (no boundaries). Uniform
 /// particle mass = rho pi R^2 / n so the charge carries exactly rho pi R^2 kg/m and

@@ -203,6 +203,41 @@ SedovErrors sedov_errors(const GasStore& s, const exact::SedovSolution& ex, doub
   return e;
 }
 
+VortexErrors vortex_errors(const GasStore& s, double bin) {
+  VortexErrors e;
+  constexpr double kOuter = 0.5, kVortex = 0.4;
+  const auto nb = static_cast<std::size_t>(std::ceil(kOuter / bin));
+  std::vector<double> bsum(nb, 0.0);
+  std::vector<int> bcnt(nb, 0);
+  double vol = 0.0, sa = 0.0, vr2 = 0.0, asum = 0.0;
+  std::size_t na = 0;
+  for (std::size_t i = 0; i < s.count; ++i) {
+    const double x = s.x[i], y = s.y[i], r = std::hypot(x, y);
+    e.angular_momentum += s.m[i] * (x * s.vy[i] - y * s.vx[i]);
+    if (!(r < kOuter) || r == 0.0) continue;
+    const double vphi = (x * s.vy[i] - y * s.vx[i]) / r, vr = (x * s.vx[i] + y * s.vy[i]) / r;
+    const double v = s.m[i] / s.rho[i];
+    vol += v;
+    sa += v * std::abs(vphi - exact::gresho_v_phi(r));
+    vr2 += vr * vr;
+    ++e.n;
+    const auto k = std::min(nb - 1, static_cast<std::size_t>(r / bin));
+    bsum[k] += vphi;
+    ++bcnt[k];
+    if (r < kVortex) {
+      asum += s.alpha[i];
+      e.alpha_max = std::max(e.alpha_max, s.alpha[i]);
+      ++na;
+    }
+  }
+  if (vol > 0.0) e.l1_v_phi = sa / vol;
+  if (e.n) e.v_r_rms = std::sqrt(vr2 / static_cast<double>(e.n));
+  if (na) e.alpha_mean = asum / static_cast<double>(na);
+  for (std::size_t k = 0; k < nb; ++k)
+    if (bcnt[k]) e.peak_v_phi = std::max(e.peak_v_phi, bsum[k] / bcnt[k]);
+  return e;
+}
+
 std::uint64_t state_hash(const GasStore& s) {
   std::uint64_t hsh = 1469598103934665603ull;
   auto add = [&](const std::vector<double>& f) {

@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <span>
 
+#include "modules/sph/exact/gresho.hpp"
 #include "modules/sph/exact/riemann.hpp"
 #include "modules/sph/exact/sedov.hpp"
 #include "modules/sph/gas_store.hpp"
@@ -78,6 +79,23 @@ inline constexpr int kShellSectors = 48;
 /// are assumed not to have crossed a periodic boundary (the blast must stay inside the box).
 SedovErrors sedov_errors(const GasStore& s, const exact::SedovSolution& ex, double t, double energy,
                          double rho0, double bin_m, std::span<const double> initial_r2_by_id = {});
+
+/// The Gresho-Chan vortex (exact/gresho.hpp, centred at the origin) against its steady exact
+/// state, over the particles within r < 1/2 (the box's inscribed circle).
+struct VortexErrors {
+  /// Volume-weighted mean of |v_phi,i - v_phi,exact(r_i)|, each particle against the exact
+  /// velocity at its own radius (no binning).
+  double l1_v_phi = 0.0;
+  /// Maximum of the binned mean v_phi (bins of bin_m; exact 1 at r = 0.2, less the bin's average
+  /// over the peak, 5 bin / 4 for a bin centred on it).
+  double peak_v_phi = 0.0;
+  double v_r_rms = 0.0;  ///< rms radial velocity (exact 0)
+  /// Artificial-viscosity coefficient over the vortex (r < 0.4): its mean and largest value.
+  double alpha_mean = 0.0, alpha_max = 0.0;
+  double angular_momentum = 0.0;  ///< sum m (x v_y - y v_x) over all particles, kg m^2/s
+  std::size_t n = 0;              ///< particles within r < 1/2
+};
+VortexErrors vortex_errors(const GasStore& s, double bin_m);
 
 /// FNV-1a (64 bit) over the bytes of the state fields of the gas particles [0, count): equal
 /// hashes mean bit-identical states.

@@ -176,7 +176,7 @@ SphModule::SphModule(const CaseNode& node, Scene& scene) : scene_(scene) {
   const SchemeParams params = read_scheme(node);
 
   const CaseNode su = node.object("setup");
-  setup_kind_ = su.choice("kind", {"shock_tube", "sedov", "disc", "rectangle"});
+  setup_kind_ = su.choice("kind", {"shock_tube", "sedov", "gresho_vortex", "disc", "rectangle"});
   const std::string mat = su.choice_or("material", material_names_, material_names_.front());
   const auto mat_index = static_cast<std::uint32_t>(
       std::find(material_names_.begin(), material_names_.end(), mat) - material_names_.begin());
@@ -208,6 +208,12 @@ SphModule::SphModule(const CaseNode& node, Scene& scene) : scene_(scene) {
     sedov_.n_side = static_cast<int>(su.integer("particles_per_side", between(8, 1e5)));
     sedov_.layout = read_layout(su, {"hex", "square", "glass"}, "hex");
     pb = cases::sedov(sedov_, params);
+  } else if (setup_kind_ == "gresho_vortex") {
+    gresho_.gamma = gamma;
+    gresho_.n_side = static_cast<int>(su.integer("particles_per_side", between(8, 1e5)));
+    gresho_.layout = read_layout(su, {"hex", "square", "glass"}, "hex");
+    pb = cases::gresho(gresho_, params);
+    gresho_initial_l_ = diag::vortex_errors(pb.store, 1.0 / gresho_.n_side).angular_momentum;
   } else if (setup_kind_ == "disc") {
     charge_.gamma = gamma;
     charge_.n = static_cast<int>(su.integer("particles", between(1, 1e8)));
@@ -266,7 +272,7 @@ SphModule::SphModule(const CaseNode& node, Scene& scene) : scene_(scene) {
   }
   for (std::size_t i = 0; i < pb.store.count; ++i) pb.store.material[i] = mat_index;
   if (auto b = node.object_opt("boundaries")) {
-    if (setup_kind_ == "shock_tube" || setup_kind_ == "sedov")
+    if (setup_kind_ == "shock_tube" || setup_kind_ == "sedov" || setup_kind_ == "gresho_vortex")
       b->fail("x", "the " + setup_kind_ + " set-up defines its own boundaries; remove \"boundaries\"");
     pb.bounds.x = read_axis(*b, "x");
     pb.bounds.y = read_axis(*b, "y");
@@ -482,6 +488,13 @@ void SphModule::summarize(nlohmann::json& out) const {
     out["shock_radius_m"] = e.r_shock;
     out["blast_radius_moment_m"] = e.r_moment;
     out["shock_radius_exact_m"] = e.r_exact;
+  } else if (setup_kind_ == "gresho_vortex" && tt > 0) {
+    const auto e = diag::vortex_errors(scene_.gas, 1.0 / gresho_.n_side);
+    out["l1_azimuthal_velocity_m_per_s"] = e.l1_v_phi;
+    out["peak_azimuthal_velocity_m_per_s"] = e.peak_v_phi;
+    out["rms_radial_velocity_m_per_s"] = e.v_r_rms;
+    out["alpha_mean_in_vortex"] = e.alpha_mean;
+    out["angular_momentum_change"] = e.angular_momentum / gresho_initial_l_ - 1.0;
   }
 }
 

@@ -61,6 +61,8 @@ class SphModule final : public Module {
   cases::SedovSpec sedov_;
   std::vector<double> sedov_initial_r2_;  ///< by particle id, for the moment blast radius
   cases::ChargeSpec charge_;
+  cases::GreshoSpec gresho_;
+  double gresho_initial_l_ = 0.0;  ///< angular momentum of the vortex at the start
   int frames_ = -1;
   std::vector<double> buf_, x_out_, y_out_;  ///< ids; positions wrapped into periodic boxes
 };

@@ -122,5 +122,13 @@ INSTANTIATE_TEST_SUITE_P(
                 "configs/sph-sod-small.json",
                 {"modules.sph.setup.profile={\"along\": \"x\", \"at_m\": [0, 1], \"pressure_pa\": "
                  "[1, 2]}"},
-                "modules.sph.setup.profile: unknown key"}),
+                "modules.sph.setup.profile: unknown key"},
+        BadCase{"vortex_with_boundaries",
+                "configs/sph-gresho.json",
+                {"modules.sph.boundaries={\"x\": {\"kind\": \"walls\", \"range_m\": [-1, 1]}}"},
+                "set-up defines its own boundaries"},
+        BadCase{"vortex_too_coarse",
+                "configs/sph-gresho.json",
+                {"modules.sph.setup.particles_per_side=4"},
+                "modules.sph.setup.particles_per_side"}),
     [](const auto& info) { return info.param.name; });

@@ -1,11 +1,13 @@
 // The exact references against published values: Toro's Riemann tests (Toro 2009, Table 4.2)
-// and the Sedov-Taylor energy constant (Kamm & Timmes 2007, LA-UR-07-2849, Table 3).
+// and the Sedov-Taylor energy constant (Kamm & Timmes 2007, LA-UR-07-2849, Table 3); the
+// Gresho-Chan vortex's pressure against its radial balance.
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <cstdio>
 #include <numbers>
 
+#include "modules/sph/exact/gresho.hpp"
 #include "modules/sph/exact/riemann.hpp"
 #include "modules/sph/exact/sedov.hpp"
 
@@ -120,6 +122,23 @@ TEST(SphExactSedov, DisplacedMassMomentObeysTheVirialIdentity) {
     EXPECT_GT(s.displaced_mass_moment(), 0.0);
     EXPECT_NEAR(lhs, (g - 1) + (2 - g) * kin / E, 2e-4) << "gamma=" << g;
   }
+}
+
+// The Gresho-Chan vortex is steady only if its pressure holds the rotation, dP/dr = rho v^2 / r
+// (rho = 1), and is continuous: central differences at radii in each of its three parts and
+// across the joins at 0.2 and 0.4.
+TEST(SphExactGresho, PressureBalancesTheRotation) {
+  for (double r : {0.05, 0.15, 0.199, 0.201, 0.3, 0.399, 0.401, 0.45}) {
+    const double d = 1e-6;
+    const double dp = (gresho_pressure(r + d) - gresho_pressure(r - d)) / (2 * d);
+    const double v = gresho_v_phi(r);
+    EXPECT_NEAR(dp, v * v / r, 1e-6) << "r=" << r;
+  }
+  for (double r : {0.2, 0.4})
+    EXPECT_NEAR(gresho_pressure(r - 1e-12), gresho_pressure(r + 1e-12), 1e-9) << "r=" << r;
+  EXPECT_DOUBLE_EQ(gresho_v_phi(0.2), 1.0);
+  EXPECT_NEAR(gresho_pressure(0.0), 5.0, 0.0);
+  EXPECT_NEAR(gresho_pressure(0.5), 3.0 + 4.0 * std::log(2.0), 0.0);
 }
 
 }  // namespace
