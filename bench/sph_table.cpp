@@ -1,12 +1,13 @@
 // Whole-case speed against error for the gas module
-// (bench_sph --table [--quick] [--only sod|sedov|gresho] [--repeat N] [--csv FILE]
+// (bench_sph --table [--quick] [--only sod|sedov|noh|gresho] [--repeat N] [--csv FILE]
 //  [--dissipation viscosity|riemann] [--kernel cubic_spline|wendland_c2]):
 // Sod in a 2D strip (720 and 1440 particles along the tube and coarser), the cylindrical Sedov
 // blast (gamma = 1.4, E = 1, rho0 = 1, t = 0.1) at up to 10,000 particles, each on 1 and 2
-// threads, and gamma = 3 at the same three spacings on 2 threads; with --only gresho instead, the
-// Gresho-Chan vortex at 32, 64 and 128 particles per unit length on 1 and 2 threads. The two thread
-// counts must give the same state hash (printed); the time per particle-step is the stepping wall
-// time over (gas particles x steps), and beside it the process CPU time (all threads) over the
+// threads, and gamma = 3 at the same three spacings on 2 threads; with --only noh instead, Noh's
+// cylindrical implosion at 2,500, 10,000 and 40,000 particles, and with --only gresho the
+// Gresho-Chan vortex at 32, 64 and 128 particles per unit length, on 1 and 2 threads. The two
+// thread counts must give the same state hash (printed); the time per particle-step is the stepping
+// wall time over (gas particles x steps), and beside it the process CPU time (all threads) over the
 // same, which a loaded machine inflates less. With
 // --repeat N each row is run N times and the fastest run is reported; every rerun must give the
 // same state hash (else the table exits with status 1).
@@ -149,6 +150,25 @@ Row run_gresho(int n_side, int threads) {
   return r;
 }
 
+// Noh's cylindrical implosion (n particles on rings in a disc of radius 1) to t = 0.6.
+Row run_noh(int n, int threads) {
+  tbb::global_control gc(tbb::global_control::max_allowed_parallelism, threads);
+  const SchemeParams p = scheme();
+  cases::NohSpec s;
+  s.n = n;
+  cases::Problem pb = cases::noh(s, p);
+  Row r{.name = "noh", .resolution = n, .threads = threads};
+  const auto g = run_timed(pb, 0.6, r);
+  const diag::NohErrors e =
+      diag::noh_errors(pb.store, exact::NohSolution{s.gamma, s.rho0, s.v0}, g->time_s());
+  r.l1 = e.l1_rho;
+  r.l1_particle = e.core_rho;
+  r.extra1 = e.plateau_rho;
+  r.extra2 = e.r_shock / e.r_exact - 1.0;
+  r.extra3 = e.min_u;
+  return r;
+}
+
 // A two-way option's value: false for `first`, true for `second`; anything else is reported
 // (naming the choices) and gives no value.
 std::optional<bool> pick(const char* option, const char* value, const char* first,
@@ -233,8 +253,11 @@ int sph_table_main(int argc, char** argv) {
       for (int t : {1, 2}) emit(best_of([&] { return run_sedov(n, t, 1.4); }));
   if (!quick && (only.empty() || only == "sedov"))
     for (int n : sedov_n) emit(best_of([&] { return run_sedov(n, 2, 3.0); }));
-  // The vortex only when asked for (--only gresho): the full table's rows stay those of the
-  // shock problems.
+  // The implosion and the vortex only when asked for (--only noh, --only gresho): the full
+  // table's rows stay those of the tube and the blast.
+  if (only == "noh")
+    for (int n : quick ? std::vector<int>{2500} : std::vector<int>{2500, 10000, 40000})
+      for (int t : {1, 2}) emit(best_of([&] { return run_noh(n, t); }));
   if (only == "gresho")
     for (int n : quick ? std::vector<int>{32} : std::vector<int>{32, 64, 128})
       for (int t : {1, 2}) emit(best_of([&] { return run_gresho(n, t); }));
@@ -246,7 +269,9 @@ int sph_table_main(int argc, char** argv) {
       "L1alt = radial-profile L1, x1 = peak density of the binned profile, x2 = R_moment / "
       "R_exact - 1, x3 = R_front (half peak) / R_exact - 1; gresho (res = particles per unit "
       "length, t = 1): L1rho = L1 of v_phi, L1alt = rms radial velocity, x1 = peak of the "
-      "binned v_phi (exact 1), x2 = mean alpha over r < 0.4, x3 = angular momentum change; ns:nbr, "
+      "binned v_phi (exact 1), x2 = mean alpha over r < 0.4, x3 = angular momentum change; noh "
+      "(res = particles, t = 0.6): L1alt = core density (r < R_s / 4), x1 = plateau density "
+      "(exact 16), x2 = R_s (shocked mass) / R_exact - 1, x3 = smallest specific energy; ns:nbr, "
       "ns:rho, ns:frc = wall "
       "ns per particle-step in neighbour rebuilds, the density/h solve and the force pass; "
       "rebld = rebuilds\n");

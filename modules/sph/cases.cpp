@@ -183,6 +183,27 @@ Problem gresho(const GreshoSpec& g, const SchemeParams& params) {
   return pb;
 }
 
+Problem noh(const NohSpec& n, const SchemeParams& params) {
+  ChargeSpec c;
+  c.n = n.n;
+  c.radius_m = n.radius_m;
+  c.rho = n.rho0;
+  c.u_j_per_kg = n.p0 / ((n.gamma - 1.0) * n.rho0);
+  c.gamma = n.gamma;
+  c.layout = n.layout;
+  Problem pb = charge_in_vacuum(c, params);
+  // The gas only converges: no h needs to grow past its start, so no cap is needed either.
+  pb.params.h_max_m = params.h_max_m;
+  GasStore& s = pb.store;
+  for (std::size_t i = 0; i < s.count; ++i) {
+    const double r = std::hypot(s.x[i], s.y[i]);
+    if (r == 0.0) continue;
+    s.vx[i] = -n.v0 * s.x[i] / r;
+    s.vy[i] = -n.v0 * s.y[i] / r;
+  }
+  return pb;
+}
+
 Problem charge_in_vacuum(const ChargeSpec& c, const SchemeParams& params) {
   Problem pb;
   pb.params = params;

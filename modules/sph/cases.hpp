@@ -97,6 +97,22 @@ struct GreshoSpec {
 };
 Problem gresho(const GreshoSpec& spec, const SchemeParams& params);
 
+/// Noh's cylindrical implosion (exact/noh.hpp): a disc of cold gas (rho0, pressure p0 standing
+/// in for zero) of radius radius_m, its particles placed as for the charge (concentric rings or a
+/// glass disc, equal masses rho0 pi R^2 / n), every one moving towards the centre at v0, in
+/// vacuum. The cold gas needs no boundary: it streams in ballistically, and its outer edge stays
+/// ahead of the shock until t = 2 radius_m / ((gamma + 1) v0).
+struct NohSpec {
+  int n = 10000;
+  double radius_m = 1.0;
+  double gamma = 5.0 / 3.0;
+  double rho0 = 1.0;
+  double v0 = 1.0;
+  double p0 = 1.0e-6;
+  Layout layout = Layout::hex;  ///< hex = concentric rings, glass
+};
+Problem noh(const NohSpec& spec, const SchemeParams& params);
+
 /// PETN charge of the paper (Lanari & Fakhimi 2015, Sec. 2.2): n particles in a disc of diameter
 /// 1.65 mm, rho = 1320 kg/m^3, u = 5.73 MJ/kg, gamma = 3, in vacuum (no boundaries). Uniform
 /// particle mass = rho pi R^2 / n so the charge carries exactly rho pi R^2 kg/m and

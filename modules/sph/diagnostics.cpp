@@ -238,6 +238,35 @@ VortexErrors vortex_errors(const GasStore& s, double bin) {
   return e;
 }
 
+NohErrors noh_errors(const GasStore& s, const exact::NohSolution& ex, double t) {
+  NohErrors e;
+  const double rs = ex.shock_radius(t), rw = 2.0 * rs, e_post = 0.5 * ex.v0 * ex.v0;
+  e.r_exact = rs;
+  double vol = 0.0, sa = 0.0, vp = 0.0, sp = 0.0, vc = 0.0, sc = 0.0, shocked = 0.0;
+  e.min_u = s.count ? s.u[0] : 0.0;
+  for (std::size_t i = 0; i < s.count; ++i) {
+    e.min_u = std::min(e.min_u, s.u[i]);
+    shocked += s.m[i] * std::min(s.u[i] / e_post, 1.0);
+    const double r = std::hypot(s.x[i], s.y[i]);
+    if (!(r < rw)) continue;
+    const double v = s.m[i] / s.rho[i];
+    vol += v;
+    sa += v * std::abs(s.rho[i] - ex.state(r, t).rho);
+    if (r < 0.25 * rs) {
+      vc += v;
+      sc += v * s.rho[i];
+    } else if (r <= 0.75 * rs) {
+      vp += v;
+      sp += v * s.rho[i];
+    }
+  }
+  if (vol > 0.0) e.l1_rho = sa / vol;
+  if (vp > 0.0) e.plateau_rho = sp / vp;
+  if (vc > 0.0) e.core_rho = sc / vc;
+  e.r_shock = std::sqrt(shocked / (std::numbers::pi * ex.rho0)) - ex.v0 * t;
+  return e;
+}
+
 std::uint64_t state_hash(const GasStore& s) {
   std::uint64_t hsh = 1469598103934665603ull;
   auto add = [&](const std::vector<double>& f) {

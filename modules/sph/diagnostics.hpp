@@ -8,6 +8,7 @@
 #include <span>
 
 #include "modules/sph/exact/gresho.hpp"
+#include "modules/sph/exact/noh.hpp"
 #include "modules/sph/exact/riemann.hpp"
 #include "modules/sph/exact/sedov.hpp"
 #include "modules/sph/gas_store.hpp"
@@ -96,6 +97,26 @@ struct VortexErrors {
   std::size_t n = 0;              ///< particles within r < 1/2
 };
 VortexErrors vortex_errors(const GasStore& s, double bin_m);
+
+/// Noh's implosion (exact/noh.hpp, centred at the origin) at time t, with R_s the exact shock
+/// radius.
+struct NohErrors {
+  double l1_rho = 0.0;  ///< volume-weighted mean |rho - rho_exact| over r < 2 R_s
+  /// Volume-weighted mean density over 0.25 R_s <= r <= 0.75 R_s: the post-shock plateau, away
+  /// from the axis and the shock (exact ((gamma + 1) / (gamma - 1))^2 rho0).
+  double plateau_rho = 0.0;
+  /// The same over r < 0.25 R_s: below the plateau by the wall heating at the axis.
+  double core_rho = 0.0;
+  /// Shock radius from the shocked mass M_s = sum m_i min(u_i / e_s, 1), e_s = v0^2 / 2 the
+  /// post-shock specific energy (a particle inside the shock's width counts in part, so that
+  /// M_s does not jump ring by ring): the cold gas ahead streams in ballistically, so M_s
+  /// started within r0 = (M_s / (pi rho0))^(1/2) and the shock stands at r0 - v0 t (exact:
+  /// R_s). No bins, and no dependence on how well the plateau's density is reached.
+  double r_shock = 0.0;
+  double r_exact = 0.0;
+  double min_u = 0.0;  ///< smallest specific internal energy of any particle
+};
+NohErrors noh_errors(const GasStore& s, const exact::NohSolution& ex, double t);
 
 /// FNV-1a (64 bit) over the bytes of the state fields of the gas particles [0, count): equal
 /// hashes mean bit-identical states.

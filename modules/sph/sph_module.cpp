@@ -176,7 +176,8 @@ SphModule::SphModule(const CaseNode& node, Scene& scene) : scene_(scene) {
   const SchemeParams params = read_scheme(node);
 
   const CaseNode su = node.object("setup");
-  setup_kind_ = su.choice("kind", {"shock_tube", "sedov", "gresho_vortex", "disc", "rectangle"});
+  setup_kind_ =
+      su.choice("kind", {"shock_tube", "sedov", "gresho_vortex", "noh", "disc", "rectangle"});
   const std::string mat = su.choice_or("material", material_names_, material_names_.front());
   const auto mat_index = static_cast<std::uint32_t>(
       std::find(material_names_.begin(), material_names_.end(), mat) - material_names_.begin());
@@ -214,6 +215,15 @@ SphModule::SphModule(const CaseNode& node, Scene& scene) : scene_(scene) {
     gresho_.layout = read_layout(su, {"hex", "square", "glass"}, "hex");
     pb = cases::gresho(gresho_, params);
     gresho_initial_l_ = diag::vortex_errors(pb.store, 1.0 / gresho_.n_side).angular_momentum;
+  } else if (setup_kind_ == "noh") {
+    noh_.gamma = gamma;
+    noh_.n = static_cast<int>(su.integer("particles", between(16, 1e8)));
+    noh_.radius_m = su.number("radius_m", positive());
+    noh_.rho0 = su.number("density_kg_per_m3", positive());
+    noh_.v0 = su.number("inflow_speed_m_per_s", positive());
+    noh_.p0 = su.number_or("cold_pressure_pa", 1e-6 * noh_.rho0 * noh_.v0 * noh_.v0, positive());
+    noh_.layout = read_layout(su, {"rings", "glass"}, "rings");
+    pb = cases::noh(noh_, params);
   } else if (setup_kind_ == "disc") {
     charge_.gamma = gamma;
     charge_.n = static_cast<int>(su.integer("particles", between(1, 1e8)));
@@ -272,7 +282,8 @@ SphModule::SphModule(const CaseNode& node, Scene& scene) : scene_(scene) {
   }
   for (std::size_t i = 0; i < pb.store.count; ++i) pb.store.material[i] = mat_index;
   if (auto b = node.object_opt("boundaries")) {
-    if (setup_kind_ == "shock_tube" || setup_kind_ == "sedov" || setup_kind_ == "gresho_vortex")
+    if (setup_kind_ == "shock_tube" || setup_kind_ == "sedov" || setup_kind_ == "gresho_vortex" ||
+        setup_kind_ == "noh")
       b->fail("x", "the " + setup_kind_ + " set-up defines its own boundaries; remove \"boundaries\"");
     pb.bounds.x = read_axis(*b, "x");
     pb.bounds.y = read_axis(*b, "y");
@@ -495,6 +506,20 @@ void SphModule::summarize(nlohmann::json& out) const {
     out["rms_radial_velocity_m_per_s"] = e.v_r_rms;
     out["alpha_mean_in_vortex"] = e.alpha_mean;
     out["angular_momentum_change"] = e.angular_momentum / gresho_initial_l_ - 1.0;
+  } else if (setup_kind_ == "noh" && tt > 0) {
+    // The exact solution holds until the disc's outer edge, streaming in at v0, meets the shock.
+    const exact::NohSolution ex{noh_.gamma, noh_.rho0, noh_.v0};
+    const double t_valid = 2.0 * noh_.radius_m / ((noh_.gamma + 1.0) * noh_.v0);
+    out["exact_solution_valid_until_s"] = t_valid;
+    if (tt <= t_valid) {
+      const auto e = diag::noh_errors(scene_.gas, ex, tt);
+      out["l1_density_kg_per_m3"] = e.l1_rho;
+      out["plateau_density_kg_per_m3"] = e.plateau_rho;
+      out["plateau_density_exact_kg_per_m3"] = ex.post_shock_density();
+      out["core_density_kg_per_m3"] = e.core_rho;
+      out["shock_radius_m"] = e.r_shock;
+      out["shock_radius_exact_m"] = e.r_exact;
+    }
   }
 }
 

@@ -62,6 +62,7 @@ class SphModule final : public Module {
   std::vector<double> sedov_initial_r2_;  ///< by particle id, for the moment blast radius
   cases::ChargeSpec charge_;
   cases::GreshoSpec gresho_;
+  cases::NohSpec noh_;
   double gresho_initial_l_ = 0.0;  ///< angular momentum of the vortex at the start
   int frames_ = -1;
   std::vector<double> buf_, x_out_, y_out_;  ///< ids; positions wrapped into periodic boxes

@@ -130,5 +130,9 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"vortex_too_coarse",
                 "configs/sph-gresho.json",
                 {"modules.sph.setup.particles_per_side=4"},
-                "modules.sph.setup.particles_per_side"}),
+                "modules.sph.setup.particles_per_side"},
+        BadCase{"noh_without_inflow",
+                "configs/sph-noh.json",
+                {"modules.sph.setup.inflow_speed_m_per_s=-1"},
+                "modules.sph.setup.inflow_speed_m_per_s"}),
     [](const auto& info) { return info.param.name; });

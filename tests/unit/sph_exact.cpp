@@ -1,6 +1,7 @@
 // The exact references against published values: Toro's Riemann tests (Toro 2009, Table 4.2)
 // and the Sedov-Taylor energy constant (Kamm & Timmes 2007, LA-UR-07-2849, Table 3); the
-// Gresho-Chan vortex's pressure against its radial balance.
+// Gresho-Chan vortex's pressure against its radial balance; Noh's implosion against the shock's
+// jump conditions.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -8,6 +9,7 @@
 #include <numbers>
 
 #include "modules/sph/exact/gresho.hpp"
+#include "modules/sph/exact/noh.hpp"
 #include "modules/sph/exact/riemann.hpp"
 #include "modules/sph/exact/sedov.hpp"
 
@@ -139,6 +141,27 @@ TEST(SphExactGresho, PressureBalancesTheRotation) {
   EXPECT_DOUBLE_EQ(gresho_v_phi(0.2), 1.0);
   EXPECT_NEAR(gresho_pressure(0.0), 5.0, 0.0);
   EXPECT_NEAR(gresho_pressure(0.5), 3.0 + 4.0 * std::log(2.0), 0.0);
+}
+
+// Noh's solution satisfies the Rankine-Hugoniot conditions across its shock, in the shock's
+// frame (speed D): mass rho1 (v0 + D) = rho2 D, momentum rho1 (v0 + D)^2 = rho2 D^2 + p2 and
+// energy (v0 + D)^2 / 2 = e2 + p2 / rho2 + D^2 / 2, with the cold pre-shock state (p1 = e1 = 0)
+// just outside R_s and the post-shock state just inside; and the pre-shock density is that of
+// ballistic convergence, rho0 (1 + v0 t / r).
+TEST(SphExactNoh, ShockSatisfiesTheJumpConditions) {
+  for (double g : {5.0 / 3.0, 1.4}) {
+    const NohSolution s{g, 2.0, 3.0};
+    const double t = 0.7, R = s.shock_radius(t), D = R / t;
+    const auto in = s.state(R * (1 - 1e-12), t), out = s.state(R * (1 + 1e-12), t);
+    const double w = s.v0 + D, e2 = in.p / ((g - 1) * in.rho);
+    EXPECT_NEAR(out.rho * w, in.rho * D, 1e-9 * in.rho * D) << "gamma=" << g;
+    EXPECT_NEAR(out.rho * w * w, in.rho * D * D + in.p, 1e-9 * in.p) << "gamma=" << g;
+    EXPECT_NEAR(0.5 * w * w, e2 + in.p / in.rho + 0.5 * D * D, 1e-9 * w * w) << "gamma=" << g;
+    EXPECT_DOUBLE_EQ(in.u, 0.0);
+    EXPECT_DOUBLE_EQ(out.u, -s.v0);
+    EXPECT_NEAR(s.state(2 * R, t).rho, 2.0 * (1 + 3.0 * t / (2 * R)), 1e-12);
+  }
+  EXPECT_DOUBLE_EQ(NohSolution{}.post_shock_density(), 16.0);
 }
 
 }  // namespace
