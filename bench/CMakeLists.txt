@@ -1,5 +1,8 @@
-# Benchmarks: bench/<prefix>_*.cpp form one google-benchmark executable bench_<prefix>.
+# Benchmarks: bench/<prefix>_*.cpp form one google-benchmark executable bench_<prefix>;
+# bench/common_*.cpp (helpers such as the CPU probe) go into every one of them.
+file(GLOB _common CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/common_*.cpp)
 file(GLOB _srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+list(REMOVE_ITEM _srcs ${_common})
 set(_prefixes "")
 foreach(_src ${_srcs})
   get_filename_component(_name ${_src} NAME_WE)
@@ -9,7 +12,7 @@ endforeach()
 list(REMOVE_DUPLICATES _prefixes)
 foreach(_prefix ${_prefixes})
   file(GLOB _group CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${_prefix}_*.cpp)
-  add_executable(bench_${_prefix} ${_group})
+  add_executable(bench_${_prefix} ${_group} ${_common})
   target_link_libraries(bench_${_prefix} PRIVATE rockblast_all benchmark::benchmark)
   target_compile_definitions(bench_${_prefix} PRIVATE ROCKBLAST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endforeach()

@@ -23,6 +23,7 @@
 #include <string>
 #include <vector>
 
+#include "common_cpu_probe.hpp"
 #include "modules/sph/cases.hpp"
 #include "modules/sph/diagnostics.hpp"
 #include "modules/sph/exact/riemann.hpp"
@@ -205,6 +206,9 @@ int sph_table_main(int argc, char** argv) {
               g_dissipation == Dissipation::riemann ? "riemann" : "viscosity",
               g_kernel == KernelKind::wendland_c2 ? "wendland_c2 (h = 1.5 (m/rho)^(1/2))"
                                                   : "cubic_spline (h = 1.2 (m/rho)^(1/2))");
+  // The machine's state before and after the rows (see common_cpu_probe.hpp).
+  std::printf("cpu probe before (dependent additions per ns): %s\n",
+              rb::bench::cpu_probe().c_str());
   std::vector<Row> rows;
   const std::vector<int> sod_n =
       quick ? std::vector<int>{180, 360} : std::vector<int>{180, 360, 720, 1440};
@@ -275,6 +279,7 @@ int sph_table_main(int argc, char** argv) {
       "ns:rho, ns:frc = wall "
       "ns per particle-step in neighbour rebuilds, the density/h solve and the force pass; "
       "rebld = rebuilds\n");
+  std::printf("cpu probe after (dependent additions per ns): %s\n", rb::bench::cpu_probe().c_str());
   if (FILE* f = std::fopen(csv.c_str(), "w")) {
     std::fprintf(f,
                  "case,resolution,particles,threads,steps,wall_s,ns_per_particle_step,"
