@@ -240,7 +240,7 @@ VortexErrors vortex_errors(const GasStore& s, double bin) {
 
 NohErrors noh_errors(const GasStore& s, const exact::NohSolution& ex, double t) {
   NohErrors e;
-  const double rs = ex.shock_radius(t), rw = 2.0 * rs, e_post = 0.5 * ex.v0 * ex.v0;
+  const double rs = ex.shock_radius(t), rw = kNohWindow * rs, e_post = 0.5 * ex.v0 * ex.v0;
   e.r_exact = rs;
   double vol = 0.0, sa = 0.0, vp = 0.0, sp = 0.0, vc = 0.0, sc = 0.0, shocked = 0.0;
   e.min_u = s.count ? s.u[0] : 0.0;

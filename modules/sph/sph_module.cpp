@@ -507,10 +507,12 @@ void SphModule::summarize(nlohmann::json& out) const {
     out["alpha_mean_in_vortex"] = e.alpha_mean;
     out["angular_momentum_change"] = e.angular_momentum / gresho_initial_l_ - 1.0;
   } else if (setup_kind_ == "noh" && tt > 0) {
-    // The exact solution holds until the disc's outer edge, streaming in at v0, meets the shock.
+    // The errors are measured over r < kNohWindow R_s, which the cold gas fills until the
+    // disc's edge, streaming in at v0, reaches it: kNohWindow R_s(t) + v0 t = R.
     const exact::NohSolution ex{noh_.gamma, noh_.rho0, noh_.v0};
-    const double t_valid = 2.0 * noh_.radius_m / ((noh_.gamma + 1.0) * noh_.v0);
-    out["exact_solution_valid_until_s"] = t_valid;
+    const double t_valid =
+        noh_.radius_m / (noh_.v0 * (1.0 + 0.5 * diag::kNohWindow * (noh_.gamma - 1.0)));
+    out["errors_valid_until_s"] = t_valid;
     if (tt <= t_valid) {
       const auto e = diag::noh_errors(scene_.gas, ex, tt);
       out["l1_density_kg_per_m3"] = e.l1_rho;

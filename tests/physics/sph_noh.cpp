@@ -40,12 +40,12 @@ NohRun run_noh(int n, const SchemeParams& p) {
   return r;
 }
 
-// The default scheme at 2,500 and 10,000 particles. Measured: L1(rho) 1.644 and 0.832 (0.468 at
+// The default scheme at 2,500 and 10,000 particles. Measured: L1(rho) 2.970 and 1.422 (0.718 at
 // 40,000); plateau 13.05 and 14.90 (15.51), core 8.4 and 11.7 (14.1); R_s +8.4 % and +3.7 %
 // (+1.4 %), first order in h: the shocked-mass estimate also counts the gas the viscosity heats
 // ahead of the shock. Energy 2.3e-4 and 2.5e-4 (the integrator's: 2.9e-5 at half the Courant
 // number), momentum 1e-16. Bounds: L1, the plateau's and the radius's errors all falling with
-// resolution; at 10,000 L1 below 1.0, the plateau within 10 % of 16, R_s within 5 %; energy
+// resolution; at 10,000 L1 below 1.7, the plateau within 10 % of 16, R_s within 5 %; energy
 // 1e-3, momentum 1e-12 (kg m/s, against a sum of |m v| of pi); every particle's energy
 // positive.
 TEST(SphNoh, ImplosionConvergesToTheExactShock) {
@@ -61,23 +61,23 @@ TEST(SphNoh, ImplosionConvergesToTheExactShock) {
   EXPECT_LT(std::abs(fine.err.plateau_rho - 16.0), std::abs(coarse.err.plateau_rho - 16.0));
   EXPECT_LT(std::abs(fine.err.r_shock / fine.err.r_exact - 1),
             std::abs(coarse.err.r_shock / coarse.err.r_exact - 1));
-  EXPECT_LT(fine.err.l1_rho, 1.0);
+  EXPECT_LT(fine.err.l1_rho, 1.7);
   EXPECT_NEAR(fine.err.plateau_rho, 16.0, 1.6);
   EXPECT_NEAR(fine.err.r_shock, fine.err.r_exact, 0.05 * fine.err.r_exact);
 }
 
-// The Riemann shock capturing at 10,000 particles. Measured: L1 0.625, plateau 15.15, core 13.5
+// The Riemann shock capturing at 10,000 particles. Measured: L1 1.065, plateau 15.15, core 13.5
 // (less wall heating than the viscosity scheme's 11.7), R_s +2.4 %. Its energy error, 4.5e-3, is
 // the integrator's at the longer step of the fan speeds (302 steps against 429): 5.9e-4 and
-// 7.4e-5 at half and a quarter of the Courant number, where L1 is 0.580 and 0.574. Bounds: L1
-// 0.75, the plateau within 10 %, R_s within 4 %, energy 1e-2, positive energies.
+// 7.4e-5 at half and a quarter of the Courant number. Bounds: L1 1.3, the plateau within 10 %, R_s
+// within 4 %, energy 1e-2, positive energies.
 TEST(SphNoh, RiemannImplosionStaysPositiveAndNearTheExactShock) {
   SchemeParams p;
   p.dissipation = Dissipation::riemann;
   const NohRun r = run_noh(10000, p);
   ASSERT_TRUE(r.health.empty()) << r.health;
   EXPECT_GT(r.err.min_u, 0.0);
-  EXPECT_LT(r.err.l1_rho, 0.75);
+  EXPECT_LT(r.err.l1_rho, 1.3);
   EXPECT_NEAR(r.err.plateau_rho, 16.0, 1.6);
   EXPECT_NEAR(r.err.r_shock, r.err.r_exact, 0.04 * r.err.r_exact);
   EXPECT_LT(std::abs(r.t1.energy_j() / r.t0.energy_j() - 1.0), 1e-2);
