@@ -10,6 +10,45 @@
 
 namespace rb::sph::cases {
 
+namespace {
+
+/// The particles of a uniform gas of density rho0 filling the periodic box [-a, a]^2 with
+/// n_side particles per side (hex: n_side per row and the nearest even row count), and their
+/// mass and h: lattice-consistent for the lattices, the mean area per point for a glass.
+struct BoxSet {
+  ic::Points pts;
+  double mass = 0.0, h = 0.0;
+};
+BoxSet box_set(double a, int n_side, Layout layout, const SchemeParams& params, double rho0,
+               std::uint64_t glass_seed) {
+  BoxSet b;
+  bool hex = false;
+  double dx, dy;
+  if (layout == Layout::square) {
+    b.pts = ic::square_lattice(-a, a, -a, a, n_side, n_side);
+    dx = dy = 2 * a / n_side;
+  } else if (layout == Layout::hex) {
+    hex = true;
+    dx = 2 * a / n_side;
+    int rows = static_cast<int>(std::lround(2 * a / (dx * std::sqrt(3.0) / 2.0)));
+    rows += rows % 2;
+    dy = 2 * a / rows;
+    b.pts = ic::hex_lattice(-a, a, -a, a, n_side, rows);
+  } else {
+    b.pts = ic::relaxed_box(-a, a, -a, a, n_side * n_side, glass_seed);
+    dx = dy = 2 * a / n_side;
+  }
+  if (layout == Layout::glass) {
+    b.mass = rho0 * b.pts.area_per_point_m2;
+    b.h = params.eta * std::sqrt(b.mass / rho0);
+  } else {
+    ic::lattice_consistent_mass(params.kernel, dx, dy, hex, rho0, params.eta, b.mass, b.h);
+  }
+  return b;
+}
+
+}  // namespace
+
 std::unique_ptr<GasDynamics> make_solver(Problem& pb) {
   auto g = std::make_unique<GasDynamics>(pb.store, pb.eos, pb.params, pb.bounds);
   g->initialise();
@@ -96,30 +135,9 @@ Problem sedov(const SedovSpec& s, const SchemeParams& params) {
   pb.params = params;
   pb.eos = {IdealGas{s.gamma}};
   const double a = s.half_width_m;
-  ic::Points pts;
-  bool hex = false;
-  double dx, dy;
-  if (s.layout == Layout::square) {
-    pts = ic::square_lattice(-a, a, -a, a, s.n_side, s.n_side);
-    dx = dy = 2 * a / s.n_side;
-  } else if (s.layout == Layout::hex) {
-    hex = true;
-    dx = 2 * a / s.n_side;
-    int rows = static_cast<int>(std::lround(2 * a / (dx * std::sqrt(3.0) / 2.0)));
-    rows += rows % 2;
-    dy = 2 * a / rows;
-    pts = ic::hex_lattice(-a, a, -a, a, s.n_side, rows);
-  } else {
-    pts = ic::relaxed_box(-a, a, -a, a, s.n_side * s.n_side, 12345u);
-    dx = dy = 2 * a / s.n_side;
-  }
-  double m, h;
-  if (s.layout == Layout::glass) {
-    m = s.rho0 * pts.area_per_point_m2;
-    h = params.eta * std::sqrt(m / s.rho0);
-  } else {
-    ic::lattice_consistent_mass(params.kernel, dx, dy, hex, s.rho0, params.eta, m, h);
-  }
+  const BoxSet box = box_set(a, s.n_side, s.layout, params, s.rho0, 12345u);
+  const ic::Points& pts = box.pts;
+  const double m = box.mass, h = box.h;
   const double u_bg = s.p_background / ((s.gamma - 1.0) * s.rho0);
   ic::add_particles(pb.store, pts, m, h, [u_bg](double, double) { return u_bg; });
   double wsum = 0.0;
@@ -144,29 +162,9 @@ Problem gresho(const GreshoSpec& g, const SchemeParams& params) {
   pb.params = params;
   pb.eos = {IdealGas{g.gamma}};
   constexpr double a = 0.5, rho0 = 1.0;
-  ic::Points pts;
-  bool hex = false;
-  double dx = 2 * a / g.n_side, dy = dx;
-  if (g.layout == Layout::hex) {
-    hex = true;
-    int rows = static_cast<int>(std::lround(2 * a / (dx * std::sqrt(3.0) / 2.0)));
-    rows += rows % 2;
-    dy = 2 * a / rows;
-    pts = ic::hex_lattice(-a, a, -a, a, g.n_side, rows);
-  } else if (g.layout == Layout::square) {
-    pts = ic::square_lattice(-a, a, -a, a, g.n_side, g.n_side);
-  } else {
-    pts = ic::relaxed_box(-a, a, -a, a, g.n_side * g.n_side, 4242u);
-  }
-  double m, h;
-  if (g.layout == Layout::glass) {
-    m = rho0 * pts.area_per_point_m2;
-    h = params.eta * std::sqrt(m / rho0);
-  } else {
-    ic::lattice_consistent_mass(params.kernel, dx, dy, hex, rho0, params.eta, m, h);
-  }
+  const BoxSet box = box_set(a, g.n_side, g.layout, params, rho0, 4242u);
   const double gm1 = g.gamma - 1.0;
-  ic::add_particles(pb.store, pts, m, h, [gm1](double x, double y) {
+  ic::add_particles(pb.store, box.pts, box.mass, box.h, [gm1](double x, double y) {
     return exact::gresho_pressure(std::hypot(x, y)) / (gm1 * rho0);
   });
   GasStore& s = pb.store;
