@@ -98,14 +98,14 @@ struct VortexErrors {
 };
 VortexErrors vortex_errors(const GasStore& s, double bin_m);
 
-/// Noh's implosion (exact/noh.hpp, centred at the origin) at time t, with R_s the exact shock
-/// radius.
 /// Outer radius of the L1 window of Noh's implosion, in shock radii. The cold gas ahead of the
 /// shock must fill the window, with a few h to spare for the density deficit at the disc's free
 /// edge: for a disc of radius R streaming in at v0 that holds while kNohWindow R_s(t) + v0 t
 /// stays a few h below R (t = 0.6 in a unit disc at gamma = 5/3: window 0.3, edge 0.4).
 inline constexpr double kNohWindow = 1.5;
 
+/// Noh's implosion (exact/noh.hpp, centred at the origin) at time t, with R_s the exact shock
+/// radius.
 struct NohErrors {
   double l1_rho = 0.0;  ///< volume-weighted mean |rho - rho_exact| over r < kNohWindow R_s
   /// Volume-weighted mean density over 0.25 R_s <= r <= 0.75 R_s: the post-shock plateau, away
