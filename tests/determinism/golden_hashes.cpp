@@ -37,11 +37,6 @@ TEST_P(GoldenHash, ShippedCaseGivesTheRecordedHash) {
 }
 
 INSTANTIATE_TEST_SUITE_P(ShippedCases, GoldenHash, ::testing::ValuesIn(golden_cases()),
-                         [](const auto& info) {
-                           std::string n = info.param;
-                           for (char& c : n)
-                             if (c == '-') c = '_';
-                           return n;
-                         });
+                         [](const auto& info) { return case_test_name(info.param); });
 
 }  // namespace

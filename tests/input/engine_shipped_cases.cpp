@@ -36,12 +36,7 @@ TEST_P(ShippedCase, PassesTheCheckAndSaysWhatItShows) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Configs, ShippedCase, ::testing::ValuesIn(shipped_cases()),
-                         [](const auto& info) {
-                           std::string n = info.param;
-                           for (char& ch : n)
-                             if (ch == '-') ch = '_';
-                           return n;
-                         });
+                         [](const auto& info) { return case_test_name(info.param); });
 
 TEST(ShippedCases, TheFolderHoldsThem) {
   EXPECT_GE(shipped_cases().size(), 10u);

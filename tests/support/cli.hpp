@@ -36,6 +36,13 @@ inline std::string source_path(const std::string& rel) {
   return std::string(ROCKBLAST_SOURCE_DIR) + "/" + rel;
 }
 
+/// A shipped case's name as a test name ("sph-noh" -> "sph_noh": gtest allows no '-').
+inline std::string case_test_name(std::string name) {
+  for (char& c : name)
+    if (c == '-') c = '_';
+  return name;
+}
+
 /// Removes this process's scratch folders at exit, unless ROCKBLAST_KEEP_TEST_OUTPUT is set.
 struct ScratchCleanup {
   std::vector<std::filesystem::path> dirs;
