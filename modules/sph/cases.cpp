@@ -190,7 +190,8 @@ Problem noh(const NohSpec& n, const SchemeParams& params) {
   c.gamma = n.gamma;
   c.layout = n.layout;
   Problem pb = charge_in_vacuum(c, params);
-  // The gas only converges: no h needs to grow past its start, so no cap is needed either.
+  // The charge caps h at a few times its start for its expansion into vacuum; this gas only
+  // converges, so it keeps the caller's cap.
   pb.params.h_max_m = params.h_max_m;
   GasStore& s = pb.store;
   for (std::size_t i = 0; i < s.count; ++i) {

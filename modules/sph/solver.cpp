@@ -436,6 +436,20 @@ inline double total_max(const V (&a)[N]) {
   else
     return std::max(simd::hmax(a[0]), simd::hmax(a[1]));
 }
+/// A force pass's per-particle chunk sums (both pair forms): force, heating, signal velocity.
+struct PairSums {
+  V fx[kParts] = {}, fy[kParts] = {}, du[kParts] = {}, vs[kParts] = {};
+};
+/// Particle i's acceleration, heating and step signal velocity from its row's sums; m and c its
+/// mass and sound speed.
+inline void store_pair_sums(GasStore& s, std::vector<double>& vsig, std::size_t i, double m,
+                            double c, const PairSums& S) {
+  s.ax[i] = total(S.fx) / m;
+  s.ay[i] = total(S.fy) / m;
+  s.du[i] = total(S.du);
+  vsig[i] = std::max(c, total_max(S.vs));
+}
+
 /// total() of eight accumulators at once.
 template <unsigned N>
 inline std::array<double, 8> totals8(const V (&a)[N][8]) {
@@ -950,9 +964,7 @@ void GasDynamics::force_pass() {
         // that interacts is evaluated from both ends; a listed pair beyond both supports adds
         // exact zeros (W = F = 0 there, and v_sig is masked).
         std::vector<std::uint32_t> act_a, act_b;  // interacting neighbours, padded to whole lanes
-        struct Sums {
-          V fx[kParts] = {}, fy[kParts] = {}, du[kParts] = {}, vs[kParts] = {};
-        };
+        using Sums = PairSums;
         // One chunk part of particle A's row: idx points at kWidth neighbour indices.
         auto chunk = [&](const ForcePack& A, const std::uint32_t* idx, Sums& S, unsigned part)
             __attribute__((always_inline)) {
@@ -1014,11 +1026,7 @@ void GasDynamics::force_pass() {
           S.vs[part] = simd::max(S.vs[part], vsig);
         };
         auto finish = [&](std::size_t i, const Sums& S) {
-          const ForcePack& A = fp[i];
-          s_.ax[i] = total(S.fx) / A.m;
-          s_.ay[i] = total(S.fy) / A.m;
-          s_.du[i] = total(S.du);
-          vsig_[i] = std::max(A.cs, total_max(S.vs));
+          store_pair_sums(s_, vsig_, i, fp[i].m, fp[i].cs, S);
         };
         // The density pass's pairs if they are complete, else the row filtered here.
         auto pairs_of = [&](std::size_t i, std::vector<std::uint32_t>& act, std::uint32_t& na) {
@@ -1149,9 +1157,7 @@ void GasDynamics::riemann_force_pass() {
           na = compact_row(rpack_.data(), nbr, row_offset, i, dummy, act);
           return static_cast<const std::uint32_t*>(act.data());
         };
-        struct Sums {
-          V fx[kParts] = {}, fy[kParts] = {}, du[kParts] = {}, vs[kParts] = {};
-        };
+        using Sums = PairSums;
         auto chunk = [&](const RiemannPack& A, const std::uint32_t* idx, Sums& S, unsigned part)
             __attribute__((always_inline)) {
           V f[16], q[8];
@@ -1235,11 +1241,7 @@ void GasDynamics::riemann_force_pass() {
               simd::max(S.vs[part], own_support(r2, A.inv_h) * simd::max(SR - ua, ua - SL));
         };
         auto finish = [&](std::size_t i, const Sums& S) {
-          const RiemannPack& A = fp[i];
-          s_.ax[i] = total(S.fx) / A.m;
-          s_.ay[i] = total(S.fy) / A.m;
-          s_.du[i] = total(S.du);
-          vsig_[i] = std::max(A.cs, total_max(S.vs));
+          store_pair_sums(s_, vsig_, i, fp[i].m, fp[i].cs, S);
         };
         interleaved_rows<Sums>(fp, b0, e0, act_a, act_b, pairs_of, chunk, finish);
       },
