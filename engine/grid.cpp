@@ -243,7 +243,7 @@ const Csr& NeighbourRows::build(std::span<const double> x, std::span<const doubl
   // Scan of point a: every b with |x_a - x_b| < s_a = reach_a + pad. b joins a's row (if a has
   // one); if b's own scan cannot see a (the distance is beyond s_b), b also needs a in its row:
   // an "extra", emitted here as (b, a).
-  constexpr std::size_t kBlock = 1024;
+  constexpr std::size_t kBlock = 256;
   const std::size_t blocks = (n + kBlock - 1) / kBlock;
   std::vector<Work::Part>& part = work_->part;
   if (part.size() < blocks) part.resize(blocks);

@@ -170,8 +170,161 @@ double GasDynamics::pair_drift_bound() const {
   return 2.0 * std::sqrt(std::min(all.r2, hx * hx + hy * hy));
 }
 
+// The local form of the bound. A pair whose build separation d0 was beyond its rows can only
+// have come within a reach (at most reach_max_ - pad_) if d0 < reach_max_ - pad_ + G, G the
+// global bound above; with cells of side L >= reach_max_ + G laid over the build positions,
+// such a pair lies in one cell or two adjacent ones. In each cell the displacements have a box,
+// and |D_a - D_b| is at most the distance between the far corners of the two boxes; the bound
+// is the largest of these over adjacent cells. A gas that expands or rotates moves a
+// neighbourhood far less than it moves its edge. Images enter as the global bound has them:
+// mirrored points (build position and displacement mirrored) for particles within reach_max_
+// of a wall; a periodic axis wraps its cells around (one cell across if fewer than three fit).
+// The grid spans the build positions (their box, from the rebuild) and a reach beyond each
+// wall; points outside it are clamped into its edge cells, which only merges cells (points in
+// adjacent cells stay in the same or adjacent ones). The boxes are exact minima and maxima,
+// filled in particle order: the bound does not depend on the threads.
+namespace {
+constexpr double kNoBox = std::numeric_limits<double>::infinity();
+}  // namespace
+
+void GasDynamics::build_drift_grid() {
+  const std::size_t n = s_.count;
+  DriftGrid& g = drift_;
+  if (n == 0) return;
+  const auto [x_lo, x_hi] = std::minmax_element(x_build_.begin(), x_build_.end());
+  const auto [y_lo, y_hi] = std::minmax_element(y_build_.begin(), y_build_.end());
+  g.lo = {*x_lo, *y_lo};
+  g.hi = {*x_hi, *y_hi};
+  for (int k = 0; k < 2; ++k) {
+    const AxisBoundary& ab = k == 0 ? bounds_.x : bounds_.y;
+    if (ab.kind == BoundaryKind::walls) {
+      g.lo[k] = std::min(g.lo[k], ab.lo_m - reach_max_);
+      g.hi[k] = std::max(g.hi[k], ab.hi_m + reach_max_);
+    } else if (ab.kind == BoundaryKind::periodic) {
+      g.lo[k] = ab.lo_m;
+      g.hi[k] = ab.hi_m;
+    }
+  }
+}
+
+void GasDynamics::collect_mirrored_points() {
+  DriftGrid& g = drift_;
+  g.mirrored.clear();
+  const AxisBoundary &bx = bounds_.x, &by = bounds_.y;
+  const bool wx = bx.kind == BoundaryKind::walls, wy = by.kind == BoundaryKind::walls;
+  if (!wx && !wy) return;
+  const double near = reach_max_;
+  for (std::size_t i = 0; i < s_.count; ++i) {
+    const bool on_x[2] = {wx && s_.x[i] - bx.lo_m < near, wx && bx.hi_m - s_.x[i] < near};
+    const bool on_y[2] = {wy && s_.y[i] - by.lo_m < near, wy && by.hi_m - s_.y[i] < near};
+    if (!(on_x[0] || on_x[1] || on_y[0] || on_y[1])) continue;
+    const double xb = x_build_[i], yb = y_build_[i];
+    const double dx = s_.x[i] - xb, dy = s_.y[i] - yb;
+    const double mx[2] = {2.0 * bx.lo_m - xb, 2.0 * bx.hi_m - xb};
+    const double my[2] = {2.0 * by.lo_m - yb, 2.0 * by.hi_m - yb};
+    for (int a = 0; a < 2; ++a) {
+      if (on_x[a]) g.mirrored.push_back({mx[a], yb, -dx, dy});
+      if (on_y[a]) g.mirrored.push_back({xb, my[a], dx, -dy});
+      for (int b = 0; b < 2; ++b)
+        if (on_x[a] && on_y[b]) g.mirrored.push_back({mx[a], my[b], -dx, -dy});
+    }
+  }
+}
+
+double GasDynamics::cell_drift_bound(double cell_m) {
+  const std::size_t n = s_.count;
+  DriftGrid& g = drift_;
+  // Cells of side cell_m from the grid's low corner; a periodic axis in whole cells of its
+  // period. At most about one cell per point: larger cells keep the bound valid, only less
+  // tight.
+  const double cap = static_cast<double>(n + g.mirrored.size()) + 16.0;
+  std::int64_t cells[2];
+  double inv_width[2];
+  bool wrap[2];
+  for (;;) {
+    for (int a = 0; a < 2; ++a) {
+      const AxisBoundary& ab = a == 0 ? bounds_.x : bounds_.y;
+      const double span = g.hi[a] - g.lo[a];
+      if (ab.kind == BoundaryKind::periodic) {
+        cells[a] = static_cast<std::int64_t>(std::floor(span / cell_m));
+        if (cells[a] < 3) cells[a] = 1;
+        inv_width[a] = static_cast<double>(cells[a]) / span;
+      } else {
+        cells[a] = static_cast<std::int64_t>(std::floor(span / cell_m)) + 1;
+        inv_width[a] = 1.0 / cell_m;
+      }
+      wrap[a] = ab.kind == BoundaryKind::periodic && cells[a] > 1;
+    }
+    if (static_cast<double>(cells[0]) * static_cast<double>(cells[1]) <= cap) break;
+    cell_m *= 1.5;
+  }
+  const double top[2] = {static_cast<double>(cells[0] - 1), static_cast<double>(cells[1] - 1)};
+  auto cell_of = [&](double x, double y) {
+    const double fx = std::clamp(std::floor((x - g.lo[0]) * inv_width[0]), 0.0, top[0]);
+    const double fy = std::clamp(std::floor((y - g.lo[1]) * inv_width[1]), 0.0, top[1]);
+    return static_cast<std::size_t>(fx) +
+           static_cast<std::size_t>(cells[0]) * static_cast<std::size_t>(fy);
+  };
+  const DriftGrid::Box none{kNoBox, -kNoBox, kNoBox, -kNoBox};
+  g.box.assign(static_cast<std::size_t>(cells[0] * cells[1]), none);
+  auto widen = [](DriftGrid::Box& c, double dx, double dy) {
+    c.x_lo = std::min(c.x_lo, dx);
+    c.x_hi = std::max(c.x_hi, dx);
+    c.y_lo = std::min(c.y_lo, dy);
+    c.y_hi = std::max(c.y_hi, dy);
+  };
+  for (std::size_t i = 0; i < n; ++i) {
+    const double xb = x_build_[i], yb = y_build_[i];
+    widen(g.box[cell_of(xb, yb)], s_.x[i] - xb, s_.y[i] - yb);
+  }
+  for (const DriftGrid::Point& p : g.mirrored) widen(g.box[cell_of(p.x, p.y)], p.dx, p.dy);
+  double worst2 = 0.0;
+  for (std::int64_t iy = 0; iy < cells[1]; ++iy)
+    for (std::int64_t ix = 0; ix < cells[0]; ++ix) {
+      const DriftGrid::Box& c1 = g.box[static_cast<std::size_t>(ix + cells[0] * iy)];
+      if (c1.x_lo > c1.x_hi) continue;  // empty
+      for (std::int64_t oy = -1; oy <= 1; ++oy)
+        for (std::int64_t ox = -1; ox <= 1; ++ox) {
+          std::int64_t jx = ix + ox, jy = iy + oy;
+          if (wrap[0]) jx = (jx + cells[0]) % cells[0];
+          if (wrap[1]) jy = (jy + cells[1]) % cells[1];
+          if (jx < 0 || jx >= cells[0] || jy < 0 || jy >= cells[1]) continue;
+          const DriftGrid::Box& c2 = g.box[static_cast<std::size_t>(jx + cells[0] * jy)];
+          if (c2.x_lo > c2.x_hi) continue;
+          const double sx = std::max(c1.x_hi - c2.x_lo, c2.x_hi - c1.x_lo);
+          const double sy = std::max(c1.y_hi - c2.y_lo, c2.y_hi - c1.y_lo);
+          worst2 = std::max(worst2, sx * sx + sy * sy);
+        }
+    }
+  return std::sqrt(worst2);
+}
+
+GasDynamics::DriftBound GasDynamics::drift_bounds() {
+  DriftBound d;
+  d.global = d.bound = pair_drift_bound();
+  if (d.bound < pad_) return d;
+  collect_mirrored_points();
+  // Each local bound B covers the pairs within reach_max_ + B (the rest cannot have come within
+  // a reach), so a smaller B allows smaller cells, and those a smaller B again.
+  for (int pass = 0; pass < 4 && d.bound >= pad_; ++pass) {
+    const double next = cell_drift_bound(reach_max_ + d.bound);
+    const bool gain = next < 0.9 * d.bound;
+    d.bound = std::min(d.bound, next);
+    if (!gain) break;
+  }
+  return d;
+}
+
 void GasDynamics::update_neighbours() {
-  if (lists_valid_ && pair_drift_bound() >= pad_) lists_valid_ = false;
+  if (lists_valid_) {
+    const double t_start = now_s();
+    const DriftBound d = drift_bounds();
+    if (d.bound >= pad_)
+      lists_valid_ = false;
+    else if (d.global >= pad_)
+      ++stats_.rows_kept_by_cells;
+    stats_.time_drift_test_s += now_s() - t_start;
+  }
   if (!lists_valid_) {
     rebuild();
   } else {
@@ -352,6 +505,7 @@ void GasDynamics::rebuild() {
   stats_.mean_row_length = n ? static_cast<double>(rows.item.size()) / static_cast<double>(n) : 0.0;
   x_build_.assign(s_.x.begin(), s_.x.begin() + static_cast<std::ptrdiff_t>(n));
   y_build_.assign(s_.y.begin(), s_.y.begin() + static_cast<std::ptrdiff_t>(n));
+  build_drift_grid();
   vsig_.resize(n);
   nnb_.resize(n);
   lists_valid_ = true;
@@ -1390,6 +1544,45 @@ std::size_t GasDynamics::missing_pairs() const {
         }
   }
   return missing;
+}
+
+double GasDynamics::brute_force_drift(double within_m) const {
+  const std::size_t n = s_.count;
+  struct Map {
+    double s, o;
+    bool mirror_lo, mirror_hi;
+  };
+  auto maps = [](const AxisBoundary& ab) {
+    std::vector<Map> m{{1.0, 0.0, false, false}};
+    const double len = ab.hi_m - ab.lo_m;
+    if (ab.kind == BoundaryKind::periodic) {
+      m.push_back({1.0, len, false, false});
+      m.push_back({1.0, -len, false, false});
+    } else if (ab.kind == BoundaryKind::walls) {
+      m.push_back({-1.0, 2.0 * ab.lo_m, true, false});
+      m.push_back({-1.0, 2.0 * ab.hi_m, false, true});
+    }
+    return m;
+  };
+  const std::vector<Map> mx = maps(bounds_.x), my = maps(bounds_.y);
+  // A mirror counts for a particle within the largest reach of its wall, as in the bounds.
+  auto counts = [&](const Map& t, const AxisBoundary& ab, double q) {
+    return (!t.mirror_lo || q - ab.lo_m < reach_max_) && (!t.mirror_hi || ab.hi_m - q < reach_max_);
+  };
+  double worst = 0.0;
+  for (std::size_t a = 0; a < n; ++a)
+    for (std::size_t j = 0; j < n; ++j)
+      for (const Map& tx : mx)
+        for (const Map& ty : my) {
+          if (!counts(tx, bounds_.x, s_.x[j]) || !counts(ty, bounds_.y, s_.y[j])) continue;
+          const double bx = tx.s * x_build_[j] + tx.o, by = ty.s * y_build_[j] + ty.o;
+          const double ex = x_build_[a] - bx, ey = y_build_[a] - by;
+          if (ex * ex + ey * ey >= within_m * within_m) continue;
+          const double dx = (s_.x[a] - x_build_[a]) - tx.s * (s_.x[j] - x_build_[j]);
+          const double dy = (s_.y[a] - y_build_[a]) - ty.s * (s_.y[j] - y_build_[j]);
+          worst = std::max(worst, std::hypot(dx, dy));
+        }
+  return worst;
 }
 
 std::optional<std::string> GasDynamics::check_health() const {

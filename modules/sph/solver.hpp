@@ -16,6 +16,7 @@
 //    Sec. 2.3.1), one global step chosen every step from a Courant, a force and an energy
 //    criterion (Phantom Eqs. 72-74; the energy criterion keeps u > 0 in rarefactions).
 // Boundaries: reflecting walls by mirror images, periodic axes by periodic images.
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <limits>
@@ -128,6 +129,7 @@ struct SolverStats {
   std::int64_t steps = 0;
   std::int64_t rebuilds = 0;
   std::int64_t rebuilds_h = 0;       ///< of which because an h outgrew the reach of its row
+  std::int64_t rows_kept_by_cells = 0;  ///< steps whose rows only the local drift bound kept
   std::int64_t density_passes = 0;   ///< neighbour sweeps in the h solve, summed over steps
   std::int64_t h_not_converged = 0;  ///< particles whose Newton iteration hit the limit
   std::int64_t h_capped = 0;         ///< particle-steps with h at h_max
@@ -141,6 +143,7 @@ struct SolverStats {
   double mean_row_length = 0.0;      ///< candidates per row (skin, lane padding), last rebuild
   // Wall time per phase, s (steady clock), for the benchmarks' breakdown.
   double time_rebuild_s = 0.0, time_density_s = 0.0, time_force_s = 0.0;
+  double time_drift_test_s = 0.0;  ///< the rebuild test (pair_drift_bound, cell_drift_bound)
 };
 
 class GasDynamics {
@@ -186,6 +189,20 @@ class GasDynamics {
   /// pass used the density pass's pair lists (stats().force_row_filters did not grow), the
   /// pairs must be in those lists, a subset of the rows.
   std::size_t missing_pairs() const;
+
+  /// The rebuild test's bound on how far any pair's separation may have drifted since the last
+  /// build, m: the global bound, or where that has reached the skin, the local one (see .cpp).
+  /// The rows are rebuilt when it reaches the skin's width.
+  double rows_drift_bound() { return drift_bounds().bound; }
+  /// Brute force (O(N^2), for tests): the largest |D_a - D_b'| over every real particle a and
+  /// every real particle or image b' (periodic copies one period away; mirrors in the walls, of
+  /// particles within the largest reach of the wall) whose build separation from a is below
+  /// within_m, D the displacements since the build (an image's its source's, mirrored).
+  /// rows_drift_bound() must bound it for within_m = largest reach + skin + that bound.
+  double brute_force_drift(double within_m) const;
+  /// Largest reach plus skin at the last build, m.
+  double rows_reach_m() const { return reach_max_; }
+  double skin_m() const { return pad_; }
 
   const SolverStats& stats() const { return stats_; }
   const SchemeParams& params() const { return params_; }
@@ -233,6 +250,29 @@ class GasDynamics {
   bool lists_valid_ = false;
   /// Bound on how much any pair's separation has changed since the last build (see .cpp).
   double pair_drift_bound() const;
+  /// The same bound for the pairs that can matter, from the displacements' boxes per cell of
+  /// side >= cell_m over the build positions (see .cpp); collect_mirrored_points() first.
+  double cell_drift_bound(double cell_m);
+  void build_drift_grid();
+  void collect_mirrored_points();
+  struct DriftBound {
+    double global = 0.0;  ///< pair_drift_bound()
+    double bound = 0.0;   ///< the smaller of that and the local bounds
+  };
+  DriftBound drift_bounds();
+  /// The local drift bound's grid and working memory.
+  struct DriftGrid {
+    struct Box {
+      double x_lo, x_hi, y_lo, y_hi;
+    };
+    struct Point {
+      double x, y, dx, dy;
+    };
+    std::array<double, 2> lo{}, hi{};  ///< the grid's span (build positions, beyond walls)
+    std::vector<Point> mirrored;       ///< mirrored points of the particles near walls
+    std::vector<Box> box;              ///< the displacements' box per cell
+  };
+  DriftGrid drift_;
 
   // Packed copies of the fields each neighbour loop reads (one or two cache lines per
   // neighbour instead of one per field), refreshed before the loop.

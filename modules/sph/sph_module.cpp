@@ -533,6 +533,7 @@ void SphModule::summarize(nlohmann::json& out) const {
   out["max_substeps_per_step"] = substeps_max_;
   out["neighbour_rebuilds"] = st.rebuilds;
   out["neighbour_rebuilds_for_h"] = st.rebuilds_h;
+  out["neighbour_rows_kept_by_local_bound"] = st.rows_kept_by_cells;
   out["mean_neighbours"] = st.mean_neighbours;
   out["mean_row_length"] = st.mean_row_length;
   out["iad_blended_particle_steps"] = st.iad_blended;
