@@ -238,6 +238,8 @@ double GasDynamics::cell_drift_bound(double cell_m) {
   // period. At most about one cell per point: larger cells keep the bound valid, only less
   // tight.
   const double cap = static_cast<double>(n + g.mirrored.size()) + 16.0;
+  if (!std::isfinite(g.hi[0] - g.lo[0]) || !std::isfinite(g.hi[1] - g.lo[1]) || !(cell_m > 0.0))
+    return kNoBox;  // no grid to lay: the rows are rebuilt
   std::int64_t cells[2];
   double inv_width[2];
   bool wrap[2];
