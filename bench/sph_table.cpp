@@ -1,5 +1,6 @@
 // Whole-case speed against error for the gas module
-// (bench_sph --table [--quick] [--only sod|sedov|noh|gresho|square|kh] [--repeat N] [--csv FILE]
+// (bench_sph --table [--quick] [--only sod|sedov|noh|gresho|square|kh|charge] [--repeat N]
+//  [--csv FILE]
 //  [--dissipation viscosity|riemann] [--kernel cubic_spline|wendland_c2] [--conductivity A]
 //  [--switch on|off]):
 // Sod in a 2D strip (720 and 1440 particles along the tube and coarser), the cylindrical Sedov
@@ -8,7 +9,8 @@
 // cylindrical implosion at 2,500, 10,000 and 40,000 particles, and with --only gresho the
 // Gresho-Chan vortex at 32, 64 and 128 particles per unit length, and with --only square the
 // pressure-equilibrium square at the same resolutions, and with --only kh the Kelvin-Helmholtz
-// shear layers at 64, 128 and 256, on 1 and 2 threads. The two
+// shear layers at 64, 128 and 256, and with --only charge the paper's PETN charge expanding
+// into vacuum at 2,430 (the paper's), 9,720 and 38,880 particles, on 1 and 2 threads. The two
 // thread counts must give the same state hash (printed); the time per particle-step is the stepping
 // wall time over (gas particles x steps), and beside it the process CPU time (all threads) over the
 // same, which a loaded machine inflates less. With
@@ -65,7 +67,7 @@ void fill_cost(const GasDynamics& g, const cases::Problem& pb, const cases::RunR
   r.wall_s = rr.wall_s;
   r.ns_per_particle_step = 1e9 * rr.wall_s / ps;
   r.cpu_ns_per_particle_step = 1e9 * cpu / ps;
-  r.ns_rebuild = 1e9 * st.time_rebuild_s / ps;
+  r.ns_rebuild = 1e9 * (st.time_rebuild_s + st.time_drift_test_s) / ps;
   r.ns_density = 1e9 * st.time_density_s / ps;
   r.ns_force = 1e9 * st.time_force_s / ps;
   r.rebuilds = st.rebuilds;
@@ -224,6 +226,32 @@ Row run_noh(int n, int threads) {
   return r;
 }
 
+// The paper's PETN charge (n particles on rings in a 1.65 mm disc, gamma = 3) expanding into
+// vacuum until the exact front has moved 1.5 radii (as SphBlast.PetnChargeExpandsIntoVacuum).
+Row run_charge(int n, int threads) {
+  tbb::global_control gc(tbb::global_control::max_allowed_parallelism, threads);
+  const SchemeParams p = scheme();
+  cases::ChargeSpec s;
+  s.n = n;
+  cases::Problem pb = cases::charge_in_vacuum(s, p);
+  Row r{.name = "charge", .resolution = n, .threads = threads};
+  const double c0 = std::sqrt(s.gamma * (s.gamma - 1.0) * s.u_j_per_kg);
+  const double t_end = 1.5 * s.radius_m / (2.0 * c0 / (s.gamma - 1.0));
+  // The charge's u is set directly (not from the SPH density), so its energy is known before
+  // the solver starts.
+  double e0 = 0.0;
+  for (std::size_t i = 0; i < pb.store.count; ++i) e0 += pb.store.m[i] * pb.store.u[i];
+  const auto g = run_timed(pb, t_end, r);
+  const Totals t1 = g->totals();
+  const diag::ChargeFront f = diag::charge_front(pb.store, s.radius_m, c0, s.gamma, g->time_s());
+  r.l1 = t1.energy_j() / e0 - 1.0;
+  r.l1_particle = f.travel_ratio;
+  r.extra1 = f.v_edge / c0;
+  r.extra2 = std::hypot(t1.momentum_x, t1.momentum_y);
+  r.extra3 = f.min_u / s.u_j_per_kg;
+  return r;
+}
+
 // A two-way option's value: false for `first`, true for `second`; anything else is reported
 // (naming the choices) and gives no value.
 std::optional<bool> pick(const char* option, const char* value, const char* first,
@@ -340,6 +368,9 @@ int sph_table_main(int argc, char** argv) {
   if (only == "square")
     for (int n : quick ? std::vector<int>{32} : std::vector<int>{32, 64, 128})
       for (int t : {1, 2}) emit(best_of([&] { return run_square(n, t); }));
+  if (only == "charge")
+    for (int n : quick ? std::vector<int>{2430} : std::vector<int>{2430, 9720, 38880})
+      for (int t : {1, 2}) emit(best_of([&] { return run_charge(n, t); }));
   std::printf(
       "columns: sod: L1alt = particle-mean L1, x1 = density overshoot, x2 = velocity "
       "overshoot (relative to the post-shock state, cross-section means), x3 = largest "
@@ -353,11 +384,15 @@ int sph_table_main(int argc, char** argv) {
       "(exact 16), x2 = R_s (shocked mass) / R_exact - 1, x3 = smallest specific energy; square "
       "(res = particles per unit length outside, t = 2): L1alt = L1 of |P - p0| / p0, x1 = "
       "largest |P - p0| / p0, x2 = squareness of the dense gas (1 square, 0 disc), x3 = rms "
-      "|v - v0| in Mach units; kh (res = particles per unit length, t = 0.6): L1rho = growth rate "
+      "|v - v0| in Mach units; charge (res = particles, until the exact front has moved 1.5 "
+      "radii): L1rho = energy error dE/E, L1alt = distance the outermost particle travelled / "
+      "the exact front's, x1 = its radial speed / c0, x2 = |momentum| (kg m/s per m), x3 = "
+      "smallest u / u0; kh (res = particles per unit length, t = 0.6): L1rho = growth rate "
       "fitted over t = 0.1-0.6 / linear theory, L1alt = that rate (1/s), x1 = linear theory's "
       "rate, x2 = lower / upper layer's mode - 1, x3 = the mode's size at t = 0.6 (m/s); ns:nbr, "
       "ns:rho, ns:frc = wall "
-      "ns per particle-step in neighbour rebuilds, the density/h solve and the force pass; "
+      "ns per particle-step in the neighbour rows (rebuilds and the test for them), the density/h "
+      "solve and the force pass; "
       "rebld = rebuilds\n");
   std::printf("cpu probe after (dependent additions per ns): %s\n", rb::bench::cpu_probe().c_str());
   if (FILE* f = std::fopen(csv.c_str(), "w")) {

@@ -322,6 +322,23 @@ double growth_rate_fit(std::span<const double> t, std::span<const double> a, dou
   return (nn * stl - st * sl) / den;
 }
 
+ChargeFront charge_front(const GasStore& s, double r0_m, double c0_m_per_s, double gamma,
+                         double t_s) {
+  ChargeFront f;
+  f.r_exact = r0_m + 2.0 * c0_m_per_s * t_s / (gamma - 1.0);
+  f.min_u = s.count ? s.u[0] : 0.0;
+  for (std::size_t i = 0; i < s.count; ++i) {
+    f.min_u = std::min(f.min_u, s.u[i]);
+    const double r = std::hypot(s.x[i], s.y[i]);
+    if (r > f.r_edge) {
+      f.r_edge = r;
+      f.v_edge = (s.x[i] * s.vx[i] + s.y[i] * s.vy[i]) / r;
+    }
+  }
+  f.travel_ratio = (f.r_edge - r0_m) / (f.r_exact - r0_m);
+  return f;
+}
+
 NohErrors noh_errors(const GasStore& s, const exact::NohSolution& ex, double t) {
   NohErrors e;
   const double rs = ex.shock_radius(t), rw = kNohWindow * rs, e_post = 0.5 * ex.v0 * ex.v0;

@@ -105,6 +105,20 @@ VortexErrors vortex_errors(const GasStore& s, double bin_m);
 /// stays a few h below R (t = 0.6 in a unit disc at gamma = 5/3: window 0.3, edge 0.4).
 inline constexpr double kNohWindow = 1.5;
 
+/// A disc of gas (centred at the origin, radius r0 at t = 0, sound speed c0, gamma) expanding
+/// into vacuum, at time t: its outermost particle against the exact front r0 + 2 c0 t /
+/// (gamma - 1), which the leading edge of a rarefaction into vacuum keeps also in cylindrical
+/// symmetry (c = 0 at the edge removes the characteristic's geometric source term).
+struct ChargeFront {
+  double r_edge = 0.0;        ///< the outermost particle's radius, m
+  double v_edge = 0.0;        ///< its radial speed, m/s
+  double r_exact = 0.0;       ///< the exact front, m
+  double travel_ratio = 0.0;  ///< (r_edge - r0) / (r_exact - r0)
+  double min_u = 0.0;         ///< the smallest specific energy, J/kg
+};
+ChargeFront charge_front(const GasStore& s, double r0_m, double c0_m_per_s, double gamma,
+                         double t_s);
+
 /// Noh's implosion (exact/noh.hpp, centred at the origin) at time t, with R_s the exact shock
 /// radius.
 struct NohErrors {

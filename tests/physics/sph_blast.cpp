@@ -140,15 +140,8 @@ TEST(SphBlast, PetnChargeExpandsIntoVacuum) {
   const cases::RunResult rr = cases::run_to(*g, t_end);
   ASSERT_TRUE(rr.error.empty()) << rr.error;
   const Totals t1 = g->totals();
-  double rmax = 0.0, vmax = 0.0;
-  for (std::size_t i = 0; i < pb.store.count; ++i) {
-    const double r = std::hypot(pb.store.x[i], pb.store.y[i]);
-    if (r > rmax) {
-      rmax = r;
-      vmax = (pb.store.x[i] * pb.store.vx[i] + pb.store.y[i] * pb.store.vy[i]) / r;
-    }
-  }
-  const double front = c.radius_m + c0 * t_end;
+  const diag::ChargeFront f = diag::charge_front(pb.store, c.radius_m, c0, c.gamma, t_end);
+  const double rmax = f.r_edge, vmax = f.v_edge, front = f.r_exact;
   std::printf(
       "PETN after %.3g s (%lld steps): outermost particle at %.4f mm (exact front %.4f mm,"
       " ratio of distances travelled %.3f), its radial speed %.0f m/s (%.3f c0); dE/E %.2e, "
