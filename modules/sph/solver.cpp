@@ -1449,13 +1449,33 @@ void GasDynamics::integrate() {
   compute_critical_dt();
 }
 
+// The Courant step's signal velocity is taken over the pairs within a particle's support. A
+// particle flying at a wall through vacuum has none ahead until its own mirror image
+// (approaching at twice its normal speed v_n) enters, and a step chosen before that can carry
+// the two deep into each other: the paper's charge in a 5.25 mm box of walls gained 19 %
+// energy in one step that way. At distance d from the wall the image enters the support (2h)
+// at (d - h) / v_n; the step may reach that far, and then only as far again as the Courant step
+// of the pair with its image, C h / (c + beta 2 v_n), so that the image enters at most C / beta
+// of h deep in one step (once inside, d < h, this is the pair's own term). The step is global,
+// so the particle nearest the wall holds back the gas behind it. Gas with other gas between it
+// and the wall (the shock tube's end walls, gas streaming into a wall) is not held back.
 void GasDynamics::compute_critical_dt() {
   const SchemeParams& prm = params_;
+  const AxisBoundary &bx = bounds_.x, &by = bounds_.y;
+  const bool walls = bx.kind == BoundaryKind::walls || by.kind == BoundaryKind::walls;
+  auto wall_dt = [&](const AxisBoundary& ab, double q, double v, double h, double c) {
+    if (ab.kind != BoundaryKind::walls || v == 0.0) return std::numeric_limits<double>::infinity();
+    const double d = v < 0.0 ? q - ab.lo_m : ab.hi_m - q, vn = std::abs(v);
+    return std::max(0.0, (d - h) / vn) + prm.courant * h / (c + prm.beta * 2.0 * vn);
+  };
   critical_dt_ = -rb::ordered_max(s_.count, [&](std::size_t b, std::size_t e) {
     double best = -std::numeric_limits<double>::infinity();
     for (std::size_t i = b; i < e; ++i) {
       double dt = std::numeric_limits<double>::infinity();
       if (vsig_[i] > 0.0) dt = prm.courant * s_.h[i] / vsig_[i];
+      if (walls)
+        dt = std::min({dt, wall_dt(bx, s_.x[i], s_.vx[i], s_.h[i], s_.cs[i]),
+                       wall_dt(by, s_.y[i], s_.vy[i], s_.h[i], s_.cs[i])});
       const double a = std::sqrt(s_.ax[i] * s_.ax[i] + s_.ay[i] * s_.ay[i]);
       if (a > 0.0) dt = std::min(dt, prm.force_factor * std::sqrt(s_.h[i] / a));
       if (s_.du[i] < 0.0) dt = std::min(dt, prm.energy_factor * s_.u[i] / -s_.du[i]);

@@ -128,5 +128,40 @@ TEST(SphWall, RiemannReflectedShockMatchesTheExactSolution) {
   }
 }
 
+// The paper's charge in a square box of reflecting walls 5.25 mm across (the borehole's
+// diameter): the gas crosses the vacuum at up to c0 = 5.9 km/s, strikes the walls at about
+// 0.35 us and rings in the box. Walls at rest do no work, so the total energy must stay put
+// (here to the time integrator's error). The step's wall term (compute_critical_dt) is what
+// keeps it: without it the first step that carries the front into its mirror images adds
+// 16 % to the energy (measured: largest |dE/E| 0.157 to 1 us, against 7e-4 with it), because
+// no pair in the front particles' supports foresees the images. Mass stays exact, every particle
+// stays inside and positive.
+TEST(SphWall, ChargeInABoxOfWallsKeepsItsEnergy) {
+  const double half = 2.625e-3;
+  cases::Problem pb = cases::charge_in_vacuum(cases::ChargeSpec{}, SchemeParams{});
+  pb.bounds.x = {BoundaryKind::walls, -half, half};
+  pb.bounds.y = {BoundaryKind::walls, -half, half};
+  auto g = cases::make_solver(pb);
+  const Totals t0 = g->totals();
+  double worst = 0.0;
+  for (double t = 0.1e-6; t <= 1.0e-6 + 1e-12; t += 0.1e-6) {
+    const cases::RunResult r = cases::run_to(*g, t);
+    ASSERT_TRUE(r.error.empty()) << r.error;
+    worst = std::max(worst, std::abs(g->totals().energy_j() / t0.energy_j() - 1.0));
+  }
+  const GasStore& s = g->store();
+  double reach = 0.0;
+  for (std::size_t i = 0; i < s.count; ++i)
+    reach = std::max({reach, std::abs(s.x[i]), std::abs(s.y[i])});
+  std::printf(
+      "charge in a box: %lld steps to 1 us, largest |dE/E| %.2e, wall reflections %lld, "
+      "outermost |x| %.4f mm of %.4f\n",
+      static_cast<long long>(g->stats().steps), worst,
+      static_cast<long long>(g->stats().wall_reflections), reach * 1e3, half * 1e3);
+  EXPECT_LT(worst, 2e-3);
+  EXPECT_EQ(g->totals().mass_kg, t0.mass_kg);
+  EXPECT_LE(reach, half);
+}
+
 }  // namespace
 }  // namespace rb::sph
