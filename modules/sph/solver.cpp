@@ -119,6 +119,17 @@ void GasDynamics::predict(double dt_s, bool zero_external) {
   time_ += dt_s;
 }
 
+// The walls within the largest reach of particle i (lo, hi on each axis): only these mirror it
+// into an image that can pair with a real particle, so the drift bounds take its mirrored
+// displacement for these alone (both bounds from this one test, which their proof shares).
+GasDynamics::WallsNear GasDynamics::walls_near(std::size_t i) const {
+  const AxisBoundary &bx = bounds_.x, &by = bounds_.y;
+  const bool wx = bx.kind == BoundaryKind::walls, wy = by.kind == BoundaryKind::walls;
+  const double near = reach_max_;
+  return {{wx && s_.x[i] - bx.lo_m < near, wx && bx.hi_m - s_.x[i] < near},
+          {wy && s_.y[i] - by.lo_m < near, wy && by.hi_m - s_.y[i] < near}};
+}
+
 // A pair's separation has changed since the build by at most |D_a - D_b|, D the displacements
 // (an image's is its source's, mirrored across a wall), and |D_a - D_b| <= 2 max_k |D_k - c|
 // for any vector c. c = 0 gives the plain Verlet bound 2 max |D|; c = the centre of the box
@@ -142,16 +153,13 @@ double GasDynamics::pair_drift_bound() const {
       y_hi = std::max(y_hi, dy);
     }
   };
-  const AxisBoundary &bx = bounds_.x, &by = bounds_.y;
-  const bool wx = bx.kind == BoundaryKind::walls, wy = by.kind == BoundaryKind::walls;
-  const double near = reach_max_;
   const std::vector<Box> part = rb::chunk_results(n, [&](std::size_t b, std::size_t e) {
     Box box;
     for (std::size_t i = b; i < e; ++i) {
       const double dx = s_.x[i] - x_build_[i], dy = s_.y[i] - y_build_[i];
       box.add(dx, dy);
-      const bool nx = wx && (s_.x[i] - bx.lo_m < near || bx.hi_m - s_.x[i] < near);
-      const bool ny = wy && (s_.y[i] - by.lo_m < near || by.hi_m - s_.y[i] < near);
+      const WallsNear w = walls_near(i);
+      const bool nx = w.x[0] || w.x[1], ny = w.y[0] || w.y[1];
       if (nx) box.add(-dx, dy);
       if (ny) box.add(dx, -dy);
       if (nx && ny) box.add(-dx, -dy);
@@ -211,12 +219,11 @@ void GasDynamics::collect_mirrored_points() {
   DriftGrid& g = drift_;
   g.mirrored.clear();
   const AxisBoundary &bx = bounds_.x, &by = bounds_.y;
-  const bool wx = bx.kind == BoundaryKind::walls, wy = by.kind == BoundaryKind::walls;
-  if (!wx && !wy) return;
-  const double near = reach_max_;
+  if (bx.kind != BoundaryKind::walls && by.kind != BoundaryKind::walls) return;
   for (std::size_t i = 0; i < s_.count; ++i) {
-    const bool on_x[2] = {wx && s_.x[i] - bx.lo_m < near, wx && bx.hi_m - s_.x[i] < near};
-    const bool on_y[2] = {wy && s_.y[i] - by.lo_m < near, wy && by.hi_m - s_.y[i] < near};
+    const WallsNear w = walls_near(i);
+    const bool(&on_x)[2] = w.x;
+    const bool(&on_y)[2] = w.y;
     if (!(on_x[0] || on_x[1] || on_y[0] || on_y[1])) continue;
     const double xb = x_build_[i], yb = y_build_[i];
     const double dx = s_.x[i] - xb, dy = s_.y[i] - yb;

@@ -250,6 +250,10 @@ class GasDynamics {
   bool lists_valid_ = false;
   /// Bound on how much any pair's separation has changed since the last build (see .cpp).
   double pair_drift_bound() const;
+  struct WallsNear {
+    bool x[2], y[2];  ///< lo, hi
+  };
+  WallsNear walls_near(std::size_t i) const;
   /// The same bound for the pairs that can matter, from the displacements' boxes per cell of
   /// side >= cell_m over the build positions (see .cpp); collect_mirrored_points() first.
   double cell_drift_bound(double cell_m);
