@@ -15,6 +15,14 @@ namespace rb::sph {
 namespace {
 
 constexpr double kOmegaFloor = 0.2;
+/// A particle is exposed (its support is partly empty: a free surface, gas flying into vacuum)
+/// when the kernel-weighted centre of its neighbours' mass lies more than this many h from it:
+/// about 0 inside gas, 0.5-0.6 h at a straight free surface (measured, SphContact tests).
+constexpr double kExposedOffset = 0.10;
+/// How deep (in h) the step lets a particle that no row lists yet enter an exposed particle's
+/// support: there the kernel and its gradient are a few per cent of their peak, and from the
+/// next step on the pair is listed and the Courant step holds it.
+constexpr double kUnlistedDepth = 0.5;
 
 double now_s() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
@@ -328,6 +336,7 @@ void GasDynamics::update_neighbours() {
   if (lists_valid_) {
     const double t_start = now_s();
     const DriftBound d = drift_bounds();
+    drift_now_ = d.bound;
     if (d.bound >= pad_)
       lists_valid_ = false;
     else if (d.global >= pad_)
@@ -515,6 +524,7 @@ void GasDynamics::rebuild() {
   x_build_.assign(s_.x.begin(), s_.x.begin() + static_cast<std::ptrdiff_t>(n));
   y_build_.assign(s_.y.begin(), s_.y.begin() + static_cast<std::ptrdiff_t>(n));
   build_drift_grid();
+  drift_now_ = 0.0;
   vsig_.resize(n);
   nnb_.resize(n);
   lists_valid_ = true;
@@ -678,41 +688,14 @@ inline void interleaved_rows(const Pack* fp, std::size_t b0, std::size_t e0,
 }
 }  // namespace
 
-// Density, h, Omega and velocity gradients for every real particle (P12 Sec. 2.4), then the
-// viscosity switch. The Newton iteration on h sweeps the row's candidates within the cover
-// radius with the density sums only; the gradient sums are taken once, at the final h. Each
-// sweep runs in kLanes lanes (neighbour k goes to lane k mod kLanes, and the lanes are added in
-// a fixed order), so the compiler can use vector instructions and the result does not depend
-// on whether it does.
-template <class K>
-void GasDynamics::density_pass(bool& need_rebuild) {
-  const std::size_t n = s_.count;
-  const double eta2 = params_.eta * params_.eta;
-  const double tol = params_.h_tolerance;
-  const int max_it = params_.h_max_iterations;
-  const double dt = dt_;
-  const SchemeParams& prm = params_;
-  // Per-particle outcome, summed after the parallel loop: passes, and bits 0 rebuild needed,
-  // 1 not converged, 2 capped at h_max, 3 Omega floored.
-  std::vector<std::uint32_t>& passes = scratch_passes_;
-  std::vector<std::uint8_t>& state = scratch_state_;
-  passes.assign(n, 0);
-  state.assign(n, 0);
-  const std::size_t nt = s_.total();
-  c00_.resize(n);
-  c01_.resize(n);
-  c11_.resize(n);
-  blend_.resize(n);
-  scratch_ratio_.resize(n);
-  dpack_.resize(nt + 1);
-  // With Dissipation::riemann the acceleration slots carry u (and 0): the same gradient sums
-  // then give grad u, for the pressure gradient the reconstruction needs (the switch that needs
-  // the acceleration gradient is not used).
+// The density pass's pack of every particle and image, and the far dummy that pads the rows.
+// With Dissipation::riemann the acceleration slots carry u (and 0): the same gradient sums then
+// give grad u, for the pressure gradient the reconstruction needs (the switch that needs the
+// acceleration gradient is not used).
+void GasDynamics::fill_density_pack() {
+  const std::size_t n = s_.count, nt = s_.total();
   const bool riemann = params_.dissipation == Dissipation::riemann;
-  if (riemann)
-    for (auto* v :
-         {&grad_rho_x_, &grad_rho_y_, &grad_p_x_, &grad_p_y_, &gv00_, &gv01_, &gv11_, &gamma1_})
-      v->resize(n);
+  dpack_.resize(nt + 1);
   rb::parallel_for(n, [&](std::size_t b, std::size_t e) {
     for (std::size_t j = b; j < e; ++j)
       dpack_[j] = {s_.x[j],
@@ -740,6 +723,42 @@ void GasDynamics::density_pass(bool& need_rebuild) {
     }
   });
   dpack_[nt] = {kFar, kFar, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+}
+
+// Density, h, Omega and velocity gradients for every real particle (P12 Sec. 2.4), then the
+// viscosity switch. The Newton iteration on h sweeps the row's candidates within the cover
+// radius with the density sums only; the gradient sums are taken once, at the final h. Each
+// sweep runs in kLanes lanes (neighbour k goes to lane k mod kLanes, and the lanes are added in
+// a fixed order), so the compiler can use vector instructions and the result does not depend
+// on whether it does.
+template <class K>
+void GasDynamics::density_pass(bool& need_rebuild) {
+  const std::size_t n = s_.count;
+  const double eta2 = params_.eta * params_.eta;
+  const double tol = params_.h_tolerance;
+  const int max_it = params_.h_max_iterations;
+  const double dt = dt_;
+  const SchemeParams& prm = params_;
+  // Per-particle outcome, summed after the parallel loop: passes, and bits 0 rebuild needed,
+  // 1 not converged, 2 capped at h_max, 3 Omega floored.
+  std::vector<std::uint32_t>& passes = scratch_passes_;
+  std::vector<std::uint8_t>& state = scratch_state_;
+  passes.assign(n, 0);
+  state.assign(n, 0);
+  const std::size_t nt = s_.total();
+  c00_.resize(n);
+  exposed_.resize(n);
+  c01_.resize(n);
+  c11_.resize(n);
+  blend_.resize(n);
+  scratch_ratio_.resize(n);
+  // With Dissipation::riemann the pack's acceleration slots carry u (fill_density_pack).
+  const bool riemann = params_.dissipation == Dissipation::riemann;
+  if (riemann)
+    for (auto* v :
+         {&grad_rho_x_, &grad_rho_y_, &grad_p_x_, &grad_p_y_, &gv00_, &gv01_, &gv11_, &gamma1_})
+      v->resize(n);
+  fill_density_pack();
   const DensityPack* dp = dpack_.data();
   pairs_.resize(rows_.rows().item.size());
   pairs_len_.resize(n);
@@ -877,6 +896,7 @@ void GasDynamics::density_pass(bool& need_rebuild) {
           // W11, T00, T01, T11, then the velocity and acceleration gradients.
           V ka[kParts][8] = {}, ga[kParts][8] = {};
           V grx_sum[kParts] = {}, gry_sum[kParts] = {};  // sum (-m F / r / cf) d (riemann)
+          V fmx[kParts] = {}, fmy[kParts] = {};          // first moment sum m W d (exposure)
           unsigned cnt = 0;
           for (std::uint32_t k0c = 0; k0c < na; k0c += kLanes)
             for (unsigned part = 0; part < kParts; ++part) {
@@ -894,6 +914,8 @@ void GasDynamics::density_pass(bool& need_rebuild) {
               ka[part][2] += mw * dx * dx;
               ka[part][3] += mw * dx * dy;
               ka[part][4] += mw * dy * dy;
+              fmx[part] += mw * dx;
+              fmy[part] += mw * dy;
               // -m F / r / cf (>= 0); r = 0 only for the row's own duplicates, which do not occur.
               const V g = -om * dwq / simd::select(r > 0.0, r, splat(1.0));
               ka[part][5] += g * dx * dx;
@@ -940,6 +962,14 @@ void GasDynamics::density_pass(bool& need_rebuild) {
           s_.rho[i] = rho;
           s_.omega[i] = omega;
           nnb_[i] = cnt;
+          {
+            // Exposure: the kernel-weighted mean of d = x_i - x_j over the support (the particle
+            // itself included, d = 0) is about 0 inside gas and about 0.5 h at a free surface. A
+            // capped h means the gas around has thinned out: exposed as well.
+            const double fx = total(fmx), fy = total(fmy), sw = mi * w0 + ks[0];
+            const double lim = kExposedOffset * h * sw;
+            exposed_[i] = capped || fx * fx + fy * fy > lim * lim;
+          }
           // Velocity gradient G = Dv T^-1 (exact for linear fields, CD10 Eq. 16); fall back to the
           // plain SPH estimate (T = rho Omega I) when T is near singular (a particle with few or
           // collinear neighbours at a free surface).
@@ -1490,6 +1520,226 @@ void GasDynamics::compute_critical_dt() {
     }
     return best;
   });
+  double contact = contact_dt(critical_dt_);
+  if (unlisted_cut_ && drift_now_ > 0.0) {
+    // Matter the rows do not list would cut the step. Their lists reach R + pad - D; listed
+    // anew from here they reach R + pad, and what then still cuts the step is matter that does
+    // close that fast (two gases meeting across vacuum), not the rows' age.
+    rebuild();
+    ++stats_.contact_rebuilds;
+    fill_density_pack();  // the new rows index the new images
+    contact = contact_dt(critical_dt_);
+  }
+  if (contact < critical_dt_) {
+    critical_dt_ = contact;
+    ++stats_.contact_limited_steps;
+  }
+}
+
+// The Courant step sees the pairs inside a particle's support. Inside gas that is enough: matter
+// can reach a particle only through the neighbours around it, which already bound the step.
+// Where the support is partly empty (an exposed particle: a free surface, gas flying into
+// vacuum), matter can arrive from beyond it: two charges expanding into each other across
+// vacuum met at 9.8 km/s in a step of 89 ns, six h of closing in one step, and one particle's u
+// went negative. For each exposed particle a this bounds the step twice more:
+//  - listed pairs beyond the support that approach at w: dt <= (r - 2 h_a) / w + C h_a / (c_a +
+//    beta w), the time the pair needs to reach the support plus the Courant step of the pair
+//    there (the wall term's reasoning, for any pair; with a mirror image it is that term);
+//  - matter no row lists: it was built at least max(R_a, R_b) + pad from a and has closed by at
+//    most the drift bound D since, so it is at least g_a = R_a + pad - D - 2 h_a from the
+//    support. A grid of cells (side: the largest reach + pad) over the current positions of
+//    particles and images holds each cell's position and velocity box; matter in a cell at
+//    distance d closes at most at w_c = max |v - v_a| over its velocity box, and the step lets
+//    it reach at most kUnlistedDepth h_a into the support: dt <= (max(g_a, d - 2 h_a) +
+//    kUnlistedDepth h_a) / w_c. The next rebuild then lists it (its drift has used up the skin).
+//    Only cells that could reach a within the step are taken; near a periodic face, where matter
+//    beyond the image layer is in no cell, w_c is |v_a| + max |v| instead.
+// Neither term binds where nothing approaches an exposed particle faster than its neighbours do,
+// so gas without free surfaces keeps its steps (and its bits).
+// A pair's signal velocity once inside the support, from particle a's sound speed alone (the
+// force passes take viscosity: max(c_a, c_b) + beta w; Riemann: about max(c_a, c_b + w), the
+// fastest wave of the pair's fan): a lower bound, as the wall term takes it.
+double GasDynamics::contact_vsig(double c_a, double w) const {
+  return params_.dissipation == Dissipation::riemann ? std::max(c_a, w) : c_a + params_.beta * w;
+}
+
+double GasDynamics::contact_dt(double dt_now) {
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  const std::size_t n = s_.count;
+  if (n == 0 || exposed_.size() != n || rows_.rows().offset.size() < n + 1) return kInf;
+  std::vector<std::uint32_t>& who = scratch_exposed_;
+  who.clear();
+  for (std::size_t i = 0; i < n; ++i)
+    if (exposed_[i]) who.push_back(static_cast<std::uint32_t>(i));
+  stats_.exposed_particle_steps += static_cast<std::int64_t>(who.size());
+  if (who.empty()) return kInf;
+  const SchemeParams& prm = params_;
+  const std::size_t nt = s_.total();
+  const double v_max = std::sqrt(rb::ordered_max(nt, [&](std::size_t b, std::size_t e) {
+    double m = 0.0;
+    for (std::size_t i = b; i < e; ++i) m = std::max(m, s_.vx[i] * s_.vx[i] + s_.vy[i] * s_.vy[i]);
+    return m;
+  }));
+  const bool riemann = prm.dissipation == Dissipation::riemann;
+  const rb::Csr& rows = rows_.rows();
+  // Unlisted matter is at least gap_of(i) from i's support.
+  auto gap_of = [&](std::size_t i) {
+    return std::max(0.0, reach_build_[i] + pad_ - drift_now_ - kSupport * s_.h[i]);
+  };
+  // First: the listed pairs, and unlisted matter closing at the fastest it could, |v_a| +
+  // max |v|. Where that bound would cut the step, the grid below takes its place.
+  std::vector<double>& t_listed = scratch_contact_t_;
+  t_listed.resize(who.size());
+  std::vector<double>& t_pairs = scratch_contact_listed_;
+  t_pairs.resize(who.size());
+  std::vector<std::uint8_t>& refine = scratch_contact_refine_;
+  refine.assign(who.size(), 0);
+  // The rows' candidates from the density pass's pack (this step's positions; velocities the
+  // predicted ones of the step, which differ from the final ones by (a_new - a_old) dt / 2), in
+  // lanes as the other row loops take them; the rows are padded with the pack's far dummy.
+  const DensityPack* dp = dpack_.data();
+  const std::uint32_t* nbr = rows.item.data();
+  rb::parallel_for_balanced(
+      who.size(),
+      [&](std::size_t b, std::size_t e) {
+        for (std::size_t k = b; k < e; ++k) {
+          const std::size_t i = who[k];
+          const double h = s_.h[i], two_h = kSupport * h, xi = s_.x[i], yi = s_.y[i];
+          const double vxi = s_.vx[i], vyi = s_.vy[i], ci = s_.cs[i];
+          const double ch = prm.courant * h;
+          const double v_any = std::sqrt(vxi * vxi + vyi * vyi) + v_max;
+          // No matter closes faster than v_any, so neither bound can fall below the Courant step
+          // of a pair closing at v_any: where that is dt_now already, they cannot cut the step.
+          if (ch >= dt_now * contact_vsig(ci, v_any)) {
+            t_pairs[k] = t_listed[k] = kInf;
+            continue;
+          }
+          // A pair farther than this cannot reach the support within dt_now.
+          const double reach = two_h + v_any * dt_now;
+          double t = kInf;
+          for (std::uint32_t r_k = rows.offset[i]; r_k < rows.offset[i + 1]; r_k += kWidth) {
+            V ox, oy, om, oh, ovx, ovy, oax, oay;
+            gather(dp, nbr + r_k, 0, ox, oy, om, oh);
+            gather(dp, nbr + r_k, 4, ovx, ovy, oax, oay);
+            const V dx = xi - ox, dy = yi - oy;
+            const V r2 = dx * dx + dy * dy;
+            const V closing = dx * (ovx - vxi) + dy * (ovy - vyi);  // -(x_i - x_j).(v_i - v_j)
+            const auto m = (r2 > two_h * two_h) & (r2 < reach * reach) & (closing > 0.0);
+            if (!simd::bits(m)) continue;
+            const V r = simd::sqrt(simd::select(m, r2, splat(1.0)));
+            const V w = simd::select(m, closing / r, splat(1.0));
+            // contact_vsig in lanes.
+            const V vs = riemann ? simd::max(splat(ci), w) : ci + prm.beta * w;
+            const V tl = simd::select(m, (r - two_h) / w + ch / vs, splat(kInf));
+            t = std::min(t, -simd::hmax(V{} - tl));
+          }
+          t_pairs[k] = t;
+          if (v_any > 0.0) {
+            const double t_any = gap_of(i) / v_any + ch / contact_vsig(ci, v_any);
+            if (t_any < std::min(t, dt_now)) refine[k] = 1;
+            t = std::min(t, t_any);
+          }
+          t_listed[k] = t;
+        }
+      },
+      32);
+  bool any_refine = false;
+  for (const std::uint8_t f : refine) any_refine = any_refine || f;
+  if (any_refine) {
+    ++stats_.contact_grids;
+    refine_unlisted(dt_now, v_max);
+  }
+  double dt = kInf, dt_pairs = kInf;
+  for (const double t : t_listed) dt = std::min(dt, t);
+  for (const double t : t_pairs) dt_pairs = std::min(dt_pairs, t);
+  unlisted_cut_ = dt < std::min(dt_pairs, dt_now);
+  return dt;
+}
+
+// The unlisted-matter bound of contact_dt from a grid of the current positions (particles and
+// images), cells of side the largest reach + pad: matter in a cell at distance d from exposed
+// particle a closes at most at w_c = max |v - v_a| over the cell's velocity box, so dt <=
+// max(gap_a, d - 2 h_a) / w_c + C h_a / v_sig(w_c), over the cells that could reach a within
+// the step. Near a periodic face, where matter beyond the image layer is in no cell, the bound
+// with |v_a| + max |v| stays.
+void GasDynamics::refine_unlisted(double dt_now, double v_max) {
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  const std::size_t nt = s_.total();
+  const SchemeParams& prm = params_;
+  double x0 = kInf, y0 = kInf, x1 = -kInf, y1 = -kInf;
+  for (std::size_t i = 0; i < nt; ++i) {
+    x0 = std::min(x0, s_.x[i]);
+    x1 = std::max(x1, s_.x[i]);
+    y0 = std::min(y0, s_.y[i]);
+    y1 = std::max(y1, s_.y[i]);
+  }
+  double side = std::max(reach_max_, 1e-300);
+  // At most about 4 cells per point, however far a particle has flown.
+  const double per_point = 4.0 * static_cast<double>(nt) + 16.0;
+  const double cells_wanted = ((x1 - x0) / side + 1.0) * ((y1 - y0) / side + 1.0);
+  if (cells_wanted > per_point) side *= std::sqrt(cells_wanted / per_point);
+  const auto ncx = static_cast<std::size_t>((x1 - x0) / side) + 1;
+  const auto ncy = static_cast<std::size_t>((y1 - y0) / side) + 1;
+  std::vector<ContactCell>& cells = scratch_contact_cells_;
+  cells.assign(ncx * ncy, ContactCell{});
+  auto cell_of = [&](double x, double y) {
+    const double fx = std::clamp((x - x0) / side, 0.0, static_cast<double>(ncx - 1));
+    const double fy = std::clamp((y - y0) / side, 0.0, static_cast<double>(ncy - 1));
+    return std::pair{static_cast<std::size_t>(fx), static_cast<std::size_t>(fy)};
+  };
+  for (std::size_t i = 0; i < nt; ++i) {
+    const auto [cx, cy] = cell_of(s_.x[i], s_.y[i]);
+    ContactCell& c = cells[cy * ncx + cx];
+    c.x0 = std::min(c.x0, s_.x[i]);
+    c.x1 = std::max(c.x1, s_.x[i]);
+    c.y0 = std::min(c.y0, s_.y[i]);
+    c.y1 = std::max(c.y1, s_.y[i]);
+    c.vx0 = std::min(c.vx0, s_.vx[i]);
+    c.vx1 = std::max(c.vx1, s_.vx[i]);
+    c.vy0 = std::min(c.vy0, s_.vy[i]);
+    c.vy1 = std::max(c.vy1, s_.vy[i]);
+  }
+  auto near_periodic_face = [&](const AxisBoundary& ab, double q, double reach) {
+    return ab.kind == BoundaryKind::periodic && (q - ab.lo_m < reach || ab.hi_m - q < reach);
+  };
+  const std::vector<std::uint32_t>& who = scratch_exposed_;
+  std::vector<double>& t_out = scratch_contact_t_;
+  const std::vector<std::uint8_t>& refine = scratch_contact_refine_;
+  rb::parallel_for_balanced(
+      who.size(),
+      [&](std::size_t b, std::size_t e) {
+        for (std::size_t k = b; k < e; ++k) {
+          if (!refine[k]) continue;
+          const std::size_t i = who[k];
+          const double h = s_.h[i], two_h = kSupport * h, xi = s_.x[i], yi = s_.y[i];
+          const double vxi = s_.vx[i], vyi = s_.vy[i], ci = s_.cs[i];
+          const double ch = prm.courant * h;
+          const double gap = std::max(0.0, reach_build_[i] + pad_ - drift_now_ - two_h);
+          const double v_any = std::sqrt(vxi * vxi + vyi * vyi) + v_max;
+          const double horizon = two_h + v_any * dt_now;  // matter beyond cannot reach the support
+          if (near_periodic_face(bounds_.x, xi, horizon) ||
+              near_periodic_face(bounds_.y, yi, horizon))
+            continue;
+          double t = kInf;
+          const auto [ca, cb] = cell_of(xi - horizon, yi - horizon);
+          const auto [cc, cd] = cell_of(xi + horizon, yi + horizon);
+          for (std::size_t cy = cb; cy <= cd; ++cy)
+            for (std::size_t cx = ca; cx <= cc; ++cx) {
+              const ContactCell& c = cells[cy * ncx + cx];
+              if (c.x0 > c.x1) continue;  // empty
+              const double dx = std::max({0.0, c.x0 - xi, xi - c.x1});
+              const double dy = std::max({0.0, c.y0 - yi, yi - c.y1});
+              const double d = std::sqrt(dx * dx + dy * dy);
+              const double wx = std::max(std::abs(c.vx0 - vxi), std::abs(c.vx1 - vxi));
+              const double wy = std::max(std::abs(c.vy0 - vyi), std::abs(c.vy1 - vyi));
+              const double w = std::sqrt(wx * wx + wy * wy);
+              if (w > 0.0) t = std::min(t, std::max(gap, d - two_h) / w + ch / contact_vsig(ci, w));
+            }
+          // The listed pairs' term stays; the grid's bound replaces the coarser one.
+          t_out[k] = std::min(scratch_contact_listed_[k], t);
+        }
+      },
+      32);
 }
 
 Totals GasDynamics::totals() const {

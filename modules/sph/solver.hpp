@@ -135,6 +135,10 @@ struct SolverStats {
   std::int64_t h_capped = 0;         ///< particle-steps with h at h_max
   std::int64_t omega_floored = 0;    ///< particle-steps with Omega < 0.2 (floored)
   std::int64_t wall_reflections = 0; ///< particles that crossed a wall and were reflected
+  std::int64_t contact_limited_steps = 0;   ///< steps an exposed particle's contact terms set
+  std::int64_t exposed_particle_steps = 0;  ///< particle-steps with a partly empty support
+  std::int64_t contact_grids = 0;      ///< steps that laid contact_dt's grid of unlisted matter
+  std::int64_t contact_rebuilds = 0;   ///< rebuilds that listed matter before it cut the step
   std::int64_t force_row_filters = 0;  ///< force passes that filtered the rows themselves (an
                                        ///< h grew by more than 5 % in the density pass)
   std::int64_t iad_blended = 0;      ///< particle-steps with a kernel-gradient share f > 0
@@ -189,6 +193,10 @@ class GasDynamics {
   /// pass used the density pass's pair lists (stats().force_row_filters did not grow), the
   /// pairs must be in those lists, a subset of the rows.
   std::size_t missing_pairs() const;
+  /// Whether real particle i's support was partly empty at the last density pass (its h at the
+  /// cap, or the kernel-weighted centre of its neighbours' mass more than 0.1 h away): the
+  /// particles whose step also looks beyond the support (the contact terms of the step).
+  bool exposed(std::size_t i) const { return i < exposed_.size() && exposed_[i] != 0; }
 
   /// The rebuild test's bound on how far any pair's separation may have drifted since the last
   /// build, m: the global bound, or where that has reached the skin, the local one (see .cpp).
@@ -222,6 +230,10 @@ class GasDynamics {
   void refresh_image_kinematics();
   void set_image_identity();
   void compute_critical_dt();
+  double contact_dt(double dt_now);
+  void fill_density_pack();
+  void refine_unlisted(double dt_now, double v_max);
+  double contact_vsig(double c_a, double w) const;
 
   GasStore& s_;
   std::vector<Eos> eos_;
@@ -308,6 +320,19 @@ class GasDynamics {
   // Per-particle integrator state.
   std::vector<double> vx_half_, vy_half_, u_half_, vsig_;
   std::vector<std::uint32_t> nnb_;
+  std::vector<std::uint8_t> exposed_;  ///< support partly empty (density pass), real particles
+  double drift_now_ = 0.0;             ///< the rows' drift bound at this step (0 after a rebuild)
+  bool unlisted_cut_ = false;          ///< contact_dt: unlisted matter set its bound
+  /// A cell of contact_dt's grid: the box of its points' positions and of their velocities.
+  struct ContactCell {
+    static constexpr double kInf = std::numeric_limits<double>::infinity();
+    double x0 = kInf, x1 = -kInf, y0 = kInf, y1 = -kInf;
+    double vx0 = kInf, vx1 = -kInf, vy0 = kInf, vy1 = -kInf;
+  };
+  std::vector<ContactCell> scratch_contact_cells_;
+  std::vector<std::uint32_t> scratch_exposed_;  ///< contact_dt: the exposed particles
+  std::vector<double> scratch_contact_t_, scratch_contact_listed_;  ///< their bounds
+  std::vector<std::uint8_t> scratch_contact_refine_;                ///< the grid's bound is needed
   std::vector<std::uint32_t> scratch_passes_;
   std::vector<std::uint8_t> scratch_state_;
   std::vector<double> scratch_reach_;

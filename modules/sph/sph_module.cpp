@@ -541,6 +541,9 @@ void SphModule::summarize(nlohmann::json& out) const {
   out["h_capped_particle_steps"] = st.h_capped;
   out["h_not_converged"] = st.h_not_converged;
   out["wall_reflections"] = st.wall_reflections;
+  out["exposed_particle_steps"] = st.exposed_particle_steps;
+  out["steps_set_by_contact"] = st.contact_limited_steps;
+  out["rebuilds_for_contact"] = st.contact_rebuilds;
   out["mass_kg"] = t.mass_kg;
   out["momentum"] = {t.momentum_x, t.momentum_y};
   out["total_energy_j"] = t.energy_j();

@@ -1,0 +1,127 @@
+// Gas meeting gas across vacuum, and the step's look beyond each particle's support that keeps
+// it stable (GasDynamics::compute_critical_dt, contact terms). The Courant step counts the pairs
+// inside a support; two gases flying at each other through vacuum have none until they touch,
+// and a step chosen before that carried them several h into each other: two of the paper's
+// charges 8 mm apart stopped with a negative internal energy at 0.85 us (measured without the
+// terms), and the charge in a periodic box gained 19 % energy in the one step that carried its
+// front into its periodic images'. Here both run through the meeting with their energy kept.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+
+#include "modules/sph/cases.hpp"
+#include "modules/sph/initial_conditions.hpp"
+
+namespace rb::sph {
+namespace {
+
+constexpr double kRadius = 0.825e-3;  // the paper's charge (cases::ChargeSpec)
+
+// Two of the paper's charges, their edges gap_m apart along x (centres at -+(R + gap / 2)).
+cases::Problem two_charges(double gap_m) {
+  cases::ChargeSpec c;
+  cases::Problem pb = cases::charge_in_vacuum(c, SchemeParams{});
+  GasStore& s = pb.store;
+  const double shift = kRadius + 0.5 * gap_m;
+  for (std::size_t i = 0; i < s.count; ++i) s.x[i] -= shift;
+  const double m = s.m[0], h = s.h[0], u = c.u_j_per_kg;
+  ic::add_particles(s, ic::disc_rings(shift, 0.0, c.radius_m, c.n), m, h,
+                    [u](double, double) { return u; });
+  return pb;
+}
+
+// The fronts fly at about 4.9 km/s each and meet at about 0.8 us; by 2 us the two gases have
+// collided and rebound (measured: 900 steps to 4 us, largest |dE/E| 1.4e-3, most of it the
+// integrator's error in the collision, which falls to 2.6e-4 at Courant number 0.15).
+TEST(SphVacuum, TwoChargesMeetAcrossVacuum) {
+  cases::Problem pb = two_charges(8e-3);
+  ASSERT_EQ(pb.store.count, 4860u);
+  auto g = cases::make_solver(pb);
+  const Totals t0 = g->totals();
+  double worst = 0.0;
+  for (double t = 0.25e-6; t <= 2.0e-6 + 1e-12; t += 0.25e-6) {
+    const cases::RunResult r = cases::run_to(*g, t);
+    ASSERT_TRUE(r.error.empty()) << r.error;
+    worst = std::max(worst, std::abs(g->totals().energy_j() / t0.energy_j() - 1.0));
+  }
+  const GasStore& s = g->store();
+  // The two gases meet: particles of each have crossed x = 0 against the other's flow.
+  int left_beyond = 0, right_beyond = 0;
+  for (std::size_t i = 0; i < s.count; ++i) {
+    if (s.id[i] < 2430 && s.x[i] > 0.0) ++left_beyond;
+    if (s.id[i] >= 2430 && s.x[i] < 0.0) ++right_beyond;
+  }
+  const SolverStats& st = g->stats();
+  std::printf(
+      "two charges 8 mm apart: %lld steps to 2 us, largest |dE/E| %.2e, steps set by the contact "
+      "terms %lld, rebuilds for them %lld, particles past the mid-plane %d / %d\n",
+      static_cast<long long>(st.steps), worst, static_cast<long long>(st.contact_limited_steps),
+      static_cast<long long>(st.contact_rebuilds), left_beyond, right_beyond);
+  EXPECT_LT(worst, 2e-3);
+  EXPECT_GT(st.contact_limited_steps, 0);  // the terms did act
+  EXPECT_EQ(g->totals().mass_kg, t0.mass_kg);
+  EXPECT_LT(std::hypot(g->totals().momentum_x, g->totals().momentum_y), 1e-9);
+  // The gases stop each other: by 2 us the fronts, unimpeded, would have crossed the mid-plane
+  // by about 5 mm; only a few per cent of either charge may have passed it.
+  EXPECT_LT(left_beyond, 2430 / 20);
+  EXPECT_LT(right_beyond, 2430 / 20);
+}
+
+// The charge in a periodic box the borehole's width across: its front meets the front of its
+// periodic images across the faces.
+TEST(SphVacuum, ChargeInAPeriodicBoxMeetsItsImages) {
+  const double half = 2.625e-3;
+  cases::Problem pb = cases::charge_in_vacuum(cases::ChargeSpec{}, SchemeParams{});
+  pb.bounds.x = {BoundaryKind::periodic, -half, half};
+  pb.bounds.y = {BoundaryKind::periodic, -half, half};
+  auto g = cases::make_solver(pb);
+  const Totals t0 = g->totals();
+  double worst = 0.0;
+  for (double t = 0.1e-6; t <= 1.0e-6 + 1e-12; t += 0.1e-6) {
+    const cases::RunResult r = cases::run_to(*g, t);
+    ASSERT_TRUE(r.error.empty()) << r.error;
+    worst = std::max(worst, std::abs(g->totals().energy_j() / t0.energy_j() - 1.0));
+  }
+  std::printf("charge in a periodic box: %lld steps to 1 us, largest |dE/E| %.2e\n",
+              static_cast<long long>(g->stats().steps), worst);
+  EXPECT_LT(worst, 2e-3);
+  EXPECT_EQ(g->totals().mass_kg, t0.mass_kg);
+}
+
+// Which particles look beyond their support: the charge's outermost ring (the support half
+// empty) and none inside it; a uniform periodic gas has none, so its steps are the Courant
+// steps alone.
+TEST(SphVacuum, OnlyParticlesWithAPartlyEmptySupportAreExposed) {
+  cases::ChargeSpec c;
+  cases::Problem pb = cases::charge_in_vacuum(c, SchemeParams{});
+  auto g = cases::make_solver(pb);
+  const GasStore& s = g->store();
+  int edge = 0, edge_exposed = 0, inner_exposed = 0;
+  for (std::size_t i = 0; i < s.count; ++i) {
+    const double r = std::hypot(s.x[i], s.y[i]);
+    if (r > 0.97 * c.radius_m) {
+      ++edge;
+      edge_exposed += g->exposed(i);
+    } else if (r < 0.8 * c.radius_m) {
+      inner_exposed += g->exposed(i);
+    }
+  }
+  std::printf("charge: %d edge particles, %d of them exposed; %d exposed inside 0.8 R\n", edge,
+              edge_exposed, inner_exposed);
+  EXPECT_GT(edge, 100);
+  EXPECT_EQ(edge_exposed, edge);
+  EXPECT_EQ(inner_exposed, 0);
+
+  cases::GreshoSpec gs;
+  gs.n_side = 32;
+  cases::Problem pv = cases::gresho(gs, SchemeParams{});
+  auto gv = cases::make_solver(pv);
+  const cases::RunResult r = cases::run_to(*gv, 0.05);
+  ASSERT_TRUE(r.error.empty()) << r.error;
+  EXPECT_EQ(gv->stats().exposed_particle_steps, 0);
+  EXPECT_EQ(gv->stats().contact_limited_steps, 0);
+}
+
+}  // namespace
+}  // namespace rb::sph
