@@ -182,7 +182,9 @@ Problem noh(const NohSpec& spec, const SchemeParams& params);
 /// PETN charge of the paper (Lanari & Fakhimi 2015, Sec. 2.2): n particles in a disc of diameter
 /// 1.65 mm, rho = 1320 kg/m^3, u = 5.73 MJ/kg, gamma = 3, in vacuum (no boundaries). Uniform
 /// particle mass = rho pi R^2 / n so the charge carries exactly rho pi R^2 kg/m and
-/// 16.2 kJ/m. h_max = h_max_factor * initial h.
+/// 16.2 kJ/m. h_max = h_max_factor * initial h: 20, as for every other gas (a cap of 4 let the
+/// gas that filled a box 20 mm across at 0.8 % of its first density keep too few neighbours: 3.4
+/// % energy gained in 1,242 steps to 4 us, against 7e-4 in 399 steps with 20).
 struct ChargeSpec {
   int n = 2430;
   double radius_m = 0.825e-3;
@@ -190,7 +192,7 @@ struct ChargeSpec {
   double u_j_per_kg = 5.73e6;
   double gamma = 3.0;
   Layout layout = Layout::hex;  ///< hex = concentric rings (a lattice for a disc), glass
-  double h_max_factor = 4.0;
+  double h_max_factor = 20.0;
 };
 Problem charge_in_vacuum(const ChargeSpec& spec, const SchemeParams& params);
 

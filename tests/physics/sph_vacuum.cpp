@@ -3,8 +3,9 @@
 // inside a support; two gases flying at each other through vacuum have none until they touch,
 // and a step chosen before that carried them several h into each other: two of the paper's
 // charges 8 mm apart stopped with a negative internal energy at 0.85 us (measured without the
-// terms), and the charge in a periodic box gained 19 % energy in the one step that carried its
-// front into its periodic images'. Here both run through the meeting with their energy kept.
+// terms, with the h cap of 4 h0), and the charge in a periodic box gained 19 % energy in the one
+// step that carried its front into its periodic images. Here both run through the meeting with
+// their energy kept.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -32,8 +33,8 @@ cases::Problem two_charges(double gap_m) {
 }
 
 // The fronts fly at about 4.9 km/s each and meet at about 0.8 us; by 2 us the two gases have
-// collided and rebound (measured: 900 steps to 4 us, largest |dE/E| 1.4e-3, most of it the
-// integrator's error in the collision, which falls to 2.6e-4 at Courant number 0.15).
+// collided and rebound. Measured without the contact terms: largest |dE/E| 7.4e-2 (3.8e-3 with
+// the h cap of 4 h0, and a negative u at 0.85 us in legs of 0.1 us).
 TEST(SphVacuum, TwoChargesMeetAcrossVacuum) {
   cases::Problem pb = two_charges(8e-3);
   ASSERT_EQ(pb.store.count, 4860u);
@@ -69,10 +70,14 @@ TEST(SphVacuum, TwoChargesMeetAcrossVacuum) {
 }
 
 // The charge in a periodic box the borehole's width across: its front meets the front of its
-// periodic images across the faces.
+// periodic images across the faces. With the h cap of 4 h0 (the charge's default before the
+// cap of 20), the front's h cannot grow to see the images coming: 0.157 energy gained without
+// the contact terms (measured); with the cap of 20 it sees them, and gains 1.2e-3 in one step.
 TEST(SphVacuum, ChargeInAPeriodicBoxMeetsItsImages) {
   const double half = 2.625e-3;
-  cases::Problem pb = cases::charge_in_vacuum(cases::ChargeSpec{}, SchemeParams{});
+  cases::ChargeSpec c;
+  c.h_max_factor = 4.0;
+  cases::Problem pb = cases::charge_in_vacuum(c, SchemeParams{});
   pb.bounds.x = {BoundaryKind::periodic, -half, half};
   pb.bounds.y = {BoundaryKind::periodic, -half, half};
   auto g = cases::make_solver(pb);
