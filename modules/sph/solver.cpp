@@ -17,12 +17,9 @@ namespace {
 constexpr double kOmegaFloor = 0.2;
 /// A particle is exposed (its support is partly empty: a free surface, gas flying into vacuum)
 /// when the kernel-weighted centre of its neighbours' mass lies more than this many h from it:
-/// about 0 inside gas, 0.5-0.6 h at a straight free surface (measured, SphContact tests).
+/// about 0 inside uniform gas, 0.25-0.3 h at the charge's edge (cubic spline), 0.10-0.15 h at
+/// the edge of a gas that has thinned out smoothly, up to 0.45 h in the Sedov shell (measured).
 constexpr double kExposedOffset = 0.10;
-/// How deep (in h) the step lets a particle that no row lists yet enter an exposed particle's
-/// support: there the kernel and its gradient are a few per cent of their peak, and from the
-/// next step on the pair is listed and the Courant step holds it.
-constexpr double kUnlistedDepth = 0.5;
 
 double now_s() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
@@ -964,7 +961,7 @@ void GasDynamics::density_pass(bool& need_rebuild) {
           nnb_[i] = cnt;
           {
             // Exposure: the kernel-weighted mean of d = x_i - x_j over the support (the particle
-            // itself included, d = 0) is about 0 inside gas and about 0.5 h at a free surface. A
+            // itself included, d = 0) is about 0 inside gas and 0.25-0.3 h at a free surface. A
             // capped h means the gas around has thinned out: exposed as well.
             const double fx = total(fmx), fy = total(fmy), sw = mi * w0 + ks[0];
             const double lim = kExposedOffset * h * sw;
@@ -1536,26 +1533,6 @@ void GasDynamics::compute_critical_dt() {
   }
 }
 
-// The Courant step sees the pairs inside a particle's support. Inside gas that is enough: matter
-// can reach a particle only through the neighbours around it, which already bound the step.
-// Where the support is partly empty (an exposed particle: a free surface, gas flying into
-// vacuum), matter can arrive from beyond it: two charges expanding into each other across
-// vacuum met at 9.8 km/s in a step of 89 ns, six h of closing in one step, and one particle's u
-// went negative. For each exposed particle a this bounds the step twice more:
-//  - listed pairs beyond the support that approach at w: dt <= (r - 2 h_a) / w + C h_a / (c_a +
-//    beta w), the time the pair needs to reach the support plus the Courant step of the pair
-//    there (the wall term's reasoning, for any pair; with a mirror image it is that term);
-//  - matter no row lists: it was built at least max(R_a, R_b) + pad from a and has closed by at
-//    most the drift bound D since, so it is at least g_a = R_a + pad - D - 2 h_a from the
-//    support. A grid of cells (side: the largest reach + pad) over the current positions of
-//    particles and images holds each cell's position and velocity box; matter in a cell at
-//    distance d closes at most at w_c = max |v - v_a| over its velocity box, and the step lets
-//    it reach at most kUnlistedDepth h_a into the support: dt <= (max(g_a, d - 2 h_a) +
-//    kUnlistedDepth h_a) / w_c. The next rebuild then lists it (its drift has used up the skin).
-//    Only cells that could reach a within the step are taken; near a periodic face, where matter
-//    beyond the image layer is in no cell, w_c is |v_a| + max |v| instead.
-// Neither term binds where nothing approaches an exposed particle faster than its neighbours do,
-// so gas without free surfaces keeps its steps (and its bits).
 // A pair's signal velocity once inside the support, from particle a's sound speed alone (the
 // force passes take viscosity: max(c_a, c_b) + beta w; Riemann: about max(c_a, c_b + w), the
 // fastest wave of the pair's fan): a lower bound, as the wall term takes it.
@@ -1563,6 +1540,24 @@ double GasDynamics::contact_vsig(double c_a, double w) const {
   return params_.dissipation == Dissipation::riemann ? std::max(c_a, w) : c_a + params_.beta * w;
 }
 
+// The Courant step sees the pairs inside a particle's support. Inside gas that is enough: matter
+// can reach a particle only through the neighbours around it, which already bound the step.
+// Where the support is partly empty (an exposed particle: a free surface, gas flying into
+// vacuum), matter can arrive from beyond it: two charges expanding into each other across
+// vacuum met at 9.8 km/s in a step of 89 ns, six h of closing in one step, and one particle's u
+// went negative. For each exposed particle a this bounds the step twice more, each time by the
+// time matter needs to reach the support plus the Courant step of the pair there (the wall
+// term's reasoning, for any pair; with a mirror image the first is that term):
+//  - listed pairs beyond the support that approach at w: (r - 2 h_a) / w + C h_a / v_sig(w);
+//  - matter no row lists: it was built at least max(R_a, R_b) + pad from a and has closed by at
+//    most the drift bound D since, so it is at least g_a = R_a + pad - D - 2 h_a from the
+//    support, and it closes at most at |v_a| + max |v|. Where that coarse bound would cut the
+//    step, refine_unlisted takes the speeds from a grid of cells instead; should the bound still
+//    cut it, compute_critical_dt lists the matter anew first (D = 0), so that only matter that
+//    does close that fast holds the step back, not the rows' age.
+// v_sig is contact_vsig. Neither bound binds where nothing approaches an exposed particle faster
+// than its neighbours do: gas without free surfaces keeps its steps (and its bits).
+// unlisted_cut_ tells whether the unlisted matter set the result.
 double GasDynamics::contact_dt(double dt_now) {
   constexpr double kInf = std::numeric_limits<double>::infinity();
   const std::size_t n = s_.count;
