@@ -1583,8 +1583,8 @@ double GasDynamics::contact_dt(double dt_now) {
   };
   // First: the listed pairs, and unlisted matter closing at the fastest it could, |v_a| +
   // max |v|. Where that bound would cut the step, the grid below takes its place.
-  std::vector<double>& t_listed = scratch_contact_t_;
-  t_listed.resize(who.size());
+  std::vector<double>& t_all = scratch_contact_t_;  // both bounds
+  t_all.resize(who.size());
   std::vector<double>& t_pairs = scratch_contact_listed_;
   t_pairs.resize(who.size());
   std::vector<std::uint8_t>& refine = scratch_contact_refine_;
@@ -1606,7 +1606,7 @@ double GasDynamics::contact_dt(double dt_now) {
           // No matter closes faster than v_any, so neither bound can fall below the Courant step
           // of a pair closing at v_any: where that is dt_now already, they cannot cut the step.
           if (ch >= dt_now * contact_vsig(ci, v_any)) {
-            t_pairs[k] = t_listed[k] = kInf;
+            t_pairs[k] = t_all[k] = kInf;
             continue;
           }
           // A pair farther than this cannot reach the support within dt_now.
@@ -1634,7 +1634,7 @@ double GasDynamics::contact_dt(double dt_now) {
             if (t_any < std::min(t, dt_now)) refine[k] = 1;
             t = std::min(t, t_any);
           }
-          t_listed[k] = t;
+          t_all[k] = t;
         }
       },
       32);
@@ -1645,7 +1645,7 @@ double GasDynamics::contact_dt(double dt_now) {
     refine_unlisted(dt_now, v_max);
   }
   double dt = kInf, dt_pairs = kInf;
-  for (const double t : t_listed) dt = std::min(dt, t);
+  for (const double t : t_all) dt = std::min(dt, t);
   for (const double t : t_pairs) dt_pairs = std::min(dt_pairs, t);
   unlisted_cut_ = dt < std::min(dt_pairs, dt_now);
   return dt;

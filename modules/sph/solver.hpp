@@ -331,7 +331,8 @@ class GasDynamics {
   };
   std::vector<ContactCell> scratch_contact_cells_;
   std::vector<std::uint32_t> scratch_exposed_;  ///< contact_dt: the exposed particles
-  std::vector<double> scratch_contact_t_, scratch_contact_listed_;  ///< their bounds
+  std::vector<double> scratch_contact_t_;       ///< contact_dt: each one's bound
+  std::vector<double> scratch_contact_listed_;  ///< contact_dt: its listed pairs' bound alone
   std::vector<std::uint8_t> scratch_contact_refine_;                ///< the grid's bound is needed
   std::vector<std::uint32_t> scratch_passes_;
   std::vector<std::uint8_t> scratch_state_;
