@@ -13,6 +13,7 @@
 
 #include "modules/sph/cases.hpp"
 #include "modules/sph/initial_conditions.hpp"
+#include "support/sph_energy.hpp"
 
 namespace rb::sph {
 namespace {
@@ -40,12 +41,9 @@ TEST(SphVacuum, TwoChargesMeetAcrossVacuum) {
   ASSERT_EQ(pb.store.count, 4860u);
   auto g = cases::make_solver(pb);
   const Totals t0 = g->totals();
-  double worst = 0.0;
-  for (double t = 0.25e-6; t <= 2.0e-6 + 1e-12; t += 0.25e-6) {
-    const cases::RunResult r = cases::run_to(*g, t);
-    ASSERT_TRUE(r.error.empty()) << r.error;
-    worst = std::max(worst, std::abs(g->totals().energy_j() / t0.energy_j() - 1.0));
-  }
+  const test::EnergyWatch w = test::run_watching_energy(*g, 2.0e-6, 8);
+  ASSERT_TRUE(w.health.empty()) << w.health;
+  const double worst = w.worst;
   const GasStore& s = g->store();
   // The two gases meet: particles of each have crossed x = 0 against the other's flow.
   int left_beyond = 0, right_beyond = 0;
@@ -82,12 +80,9 @@ TEST(SphVacuum, ChargeInAPeriodicBoxMeetsItsImages) {
   pb.bounds.y = {BoundaryKind::periodic, -half, half};
   auto g = cases::make_solver(pb);
   const Totals t0 = g->totals();
-  double worst = 0.0;
-  for (double t = 0.1e-6; t <= 1.0e-6 + 1e-12; t += 0.1e-6) {
-    const cases::RunResult r = cases::run_to(*g, t);
-    ASSERT_TRUE(r.error.empty()) << r.error;
-    worst = std::max(worst, std::abs(g->totals().energy_j() / t0.energy_j() - 1.0));
-  }
+  const test::EnergyWatch w = test::run_watching_energy(*g, 1.0e-6, 10);
+  ASSERT_TRUE(w.health.empty()) << w.health;
+  const double worst = w.worst;
   std::printf("charge in a periodic box: %lld steps to 1 us, largest |dE/E| %.2e\n",
               static_cast<long long>(g->stats().steps), worst);
   EXPECT_LT(worst, 2e-3);

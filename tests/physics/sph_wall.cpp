@@ -21,6 +21,7 @@
 
 #include "modules/sph/cases.hpp"
 #include "modules/sph/diagnostics.hpp"
+#include "support/sph_energy.hpp"
 
 namespace rb::sph {
 namespace {
@@ -143,12 +144,9 @@ TEST(SphWall, ChargeInABoxOfWallsKeepsItsEnergy) {
   pb.bounds.y = {BoundaryKind::walls, -half, half};
   auto g = cases::make_solver(pb);
   const Totals t0 = g->totals();
-  double worst = 0.0;
-  for (double t = 0.1e-6; t <= 1.0e-6 + 1e-12; t += 0.1e-6) {
-    const cases::RunResult r = cases::run_to(*g, t);
-    ASSERT_TRUE(r.error.empty()) << r.error;
-    worst = std::max(worst, std::abs(g->totals().energy_j() / t0.energy_j() - 1.0));
-  }
+  const test::EnergyWatch w = test::run_watching_energy(*g, 1.0e-6, 10);
+  ASSERT_TRUE(w.health.empty()) << w.health;
+  const double worst = w.worst;
   const GasStore& s = g->store();
   double reach = 0.0;
   for (std::size_t i = 0; i < s.count; ++i)
