@@ -342,4 +342,18 @@ Problem charge_in_vacuum(const ChargeSpec& c, const SchemeParams& params) {
   return pb;
 }
 
+Problem two_charges_in_vacuum(const ChargeSpec& c, double gap_m, const SchemeParams& params) {
+  if (!(gap_m >= 0.0)) throw std::invalid_argument("two_charges_in_vacuum: gap_m must be >= 0");
+  Problem pb = charge_in_vacuum(c, params);
+  GasStore& s = pb.store;
+  const double shift = c.radius_m + 0.5 * gap_m;
+  for (std::size_t i = 0; i < s.count; ++i) s.x[i] -= shift;
+  const ic::Points pts = c.layout == Layout::glass
+                             ? ic::relaxed_disc(shift, 0.0, c.radius_m, c.n, 777u)
+                             : ic::disc_rings(shift, 0.0, c.radius_m, c.n);
+  const double m = s.m[0], h = s.h[0], u = c.u_j_per_kg;
+  ic::add_particles(s, pts, m, h, [u](double, double) { return u; });
+  return pb;
+}
+
 }  // namespace rb::sph::cases

@@ -195,5 +195,9 @@ struct ChargeSpec {
   double h_max_factor = 20.0;
 };
 Problem charge_in_vacuum(const ChargeSpec& spec, const SchemeParams& params);
+/// Two such charges, their edges gap_m apart along x (centres at -+(R + gap_m / 2)), in vacuum:
+/// gas meeting gas across vacuum (tests/physics/sph_vacuum.cpp). The first spec.n particles
+/// (ids 0 .. n - 1) are the left charge.
+Problem two_charges_in_vacuum(const ChargeSpec& spec, double gap_m, const SchemeParams& params);
 
 }  // namespace rb::sph::cases

@@ -35,5 +35,23 @@ TEST(SphThreads, SodAndSedovBitIdenticalOnOneAndTwoThreads) {
   EXPECT_EQ(hash_after(2, sedov, 40), hash_after(2, sedov, 40));
 }
 
+// The step's contact terms (gases meeting across vacuum): with the h cap of 4 h0 their grid of
+// unlisted matter is laid in many of these steps and the terms set some of them.
+TEST(SphThreads, ChargesMeetingAcrossVacuumBitIdenticalOnOneAndTwoThreads) {
+  std::uint64_t hash[2] = {};
+  for (const int threads : {1, 2}) {
+    tbb::global_control gc(tbb::global_control::max_allowed_parallelism, threads);
+    cases::ChargeSpec c;
+    c.h_max_factor = 4.0;
+    cases::Problem pb = cases::two_charges_in_vacuum(c, 8e-3, SchemeParams{});
+    auto g = cases::make_solver(pb);
+    for (int k = 0; k < 519; ++k) g->step(g->critical_dt_s());
+    EXPECT_GT(g->stats().contact_grids, 0);
+    EXPECT_GT(g->stats().contact_limited_steps, 0);
+    hash[threads - 1] = diag::state_hash(pb.store);
+  }
+  EXPECT_EQ(hash[0], hash[1]);
+}
+
 }  // namespace
 }  // namespace rb::sph

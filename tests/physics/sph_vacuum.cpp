@@ -12,32 +12,16 @@
 #include <cstdio>
 
 #include "modules/sph/cases.hpp"
-#include "modules/sph/initial_conditions.hpp"
 #include "support/sph_energy.hpp"
 
 namespace rb::sph {
 namespace {
 
-constexpr double kRadius = 0.825e-3;  // the paper's charge (cases::ChargeSpec)
-
-// Two of the paper's charges, their edges gap_m apart along x (centres at -+(R + gap / 2)).
-cases::Problem two_charges(double gap_m) {
-  cases::ChargeSpec c;
-  cases::Problem pb = cases::charge_in_vacuum(c, SchemeParams{});
-  GasStore& s = pb.store;
-  const double shift = kRadius + 0.5 * gap_m;
-  for (std::size_t i = 0; i < s.count; ++i) s.x[i] -= shift;
-  const double m = s.m[0], h = s.h[0], u = c.u_j_per_kg;
-  ic::add_particles(s, ic::disc_rings(shift, 0.0, c.radius_m, c.n), m, h,
-                    [u](double, double) { return u; });
-  return pb;
-}
-
 // The fronts fly at about 4.9 km/s each and meet at about 0.8 us; by 2 us the two gases have
 // collided and rebound. Measured without the contact terms: largest |dE/E| 7.4e-2 (3.8e-3 with
 // the h cap of 4 h0, and a negative u at 0.85 us in legs of 0.1 us).
 TEST(SphVacuum, TwoChargesMeetAcrossVacuum) {
-  cases::Problem pb = two_charges(8e-3);
+  cases::Problem pb = cases::two_charges_in_vacuum(cases::ChargeSpec{}, 8e-3, SchemeParams{});
   ASSERT_EQ(pb.store.count, 4860u);
   auto g = cases::make_solver(pb);
   const Totals t0 = g->totals();
