@@ -279,32 +279,25 @@ double GasDynamics::cell_drift_bound(double cell_m) {
     return static_cast<std::size_t>(fx) +
            static_cast<std::size_t>(cells[0]) * static_cast<std::size_t>(fy);
   };
-  const DriftGrid::Box none{kNoBox, -kNoBox, kNoBox, -kNoBox};
-  g.box.assign(static_cast<std::size_t>(cells[0] * cells[1]), none);
-  auto widen = [](DriftGrid::Box& c, double dx, double dy) {
-    c.x_lo = std::min(c.x_lo, dx);
-    c.x_hi = std::max(c.x_hi, dx);
-    c.y_lo = std::min(c.y_lo, dy);
-    c.y_hi = std::max(c.y_hi, dy);
-  };
+  g.box.assign(static_cast<std::size_t>(cells[0] * cells[1]), Box{});
   for (std::size_t i = 0; i < n; ++i) {
     const double xb = x_build_[i], yb = y_build_[i];
-    widen(g.box[cell_of(xb, yb)], s_.x[i] - xb, s_.y[i] - yb);
+    g.box[cell_of(xb, yb)].widen(s_.x[i] - xb, s_.y[i] - yb);
   }
-  for (const DriftGrid::Point& p : g.mirrored) widen(g.box[cell_of(p.x, p.y)], p.dx, p.dy);
+  for (const DriftGrid::Point& p : g.mirrored) g.box[cell_of(p.x, p.y)].widen(p.dx, p.dy);
   double worst2 = 0.0;
   for (std::int64_t iy = 0; iy < cells[1]; ++iy)
     for (std::int64_t ix = 0; ix < cells[0]; ++ix) {
-      const DriftGrid::Box& c1 = g.box[static_cast<std::size_t>(ix + cells[0] * iy)];
-      if (c1.x_lo > c1.x_hi) continue;  // empty
+      const Box& c1 = g.box[static_cast<std::size_t>(ix + cells[0] * iy)];
+      if (c1.empty()) continue;
       for (std::int64_t oy = -1; oy <= 1; ++oy)
         for (std::int64_t ox = -1; ox <= 1; ++ox) {
           std::int64_t jx = ix + ox, jy = iy + oy;
           if (wrap[0]) jx = (jx + cells[0]) % cells[0];
           if (wrap[1]) jy = (jy + cells[1]) % cells[1];
           if (jx < 0 || jx >= cells[0] || jy < 0 || jy >= cells[1]) continue;
-          const DriftGrid::Box& c2 = g.box[static_cast<std::size_t>(jx + cells[0] * jy)];
-          if (c2.x_lo > c2.x_hi) continue;
+          const Box& c2 = g.box[static_cast<std::size_t>(jx + cells[0] * jy)];
+          if (c2.empty()) continue;
           const double sx = std::max(c1.x_hi - c2.x_lo, c2.x_hi - c1.x_lo);
           const double sy = std::max(c1.y_hi - c2.y_lo, c2.y_hi - c1.y_lo);
           worst2 = std::max(worst2, sx * sx + sy * sy);
@@ -1540,6 +1533,12 @@ double GasDynamics::contact_vsig(double c_a, double w) const {
   return params_.dissipation == Dissipation::riemann ? std::max(c_a, w) : c_a + params_.beta * w;
 }
 
+// Matter no row of particle i lists was built at least R_i + pad from it and has closed by at
+// most the drift bound since: its distance from i's support now is at least this.
+double GasDynamics::unlisted_gap(std::size_t i) const {
+  return std::max(0.0, reach_build_[i] + pad_ - drift_now_ - kSupport * s_.h[i]);
+}
+
 // The Courant step sees the pairs inside a particle's support. Inside gas that is enough: matter
 // can reach a particle only through the neighbours around it, which already bound the step.
 // Where the support is partly empty (an exposed particle: a free surface, gas flying into
@@ -1577,10 +1576,6 @@ double GasDynamics::contact_dt(double dt_now) {
   }));
   const bool riemann = prm.dissipation == Dissipation::riemann;
   const rb::Csr& rows = rows_.rows();
-  // Unlisted matter is at least gap_of(i) from i's support.
-  auto gap_of = [&](std::size_t i) {
-    return std::max(0.0, reach_build_[i] + pad_ - drift_now_ - kSupport * s_.h[i]);
-  };
   // First: the listed pairs, and unlisted matter closing at the fastest it could, |v_a| +
   // max |v|. Where that bound would cut the step, the grid below takes its place.
   std::vector<double>& t_all = scratch_contact_t_;  // both bounds
@@ -1630,7 +1625,7 @@ double GasDynamics::contact_dt(double dt_now) {
           }
           t_pairs[k] = t;
           if (v_any > 0.0) {
-            const double t_any = gap_of(i) / v_any + ch / contact_vsig(ci, v_any);
+            const double t_any = unlisted_gap(i) / v_any + ch / contact_vsig(ci, v_any);
             if (t_any < std::min(t, dt_now)) refine[k] = 1;
             t = std::min(t, t_any);
           }
@@ -1661,13 +1656,9 @@ void GasDynamics::refine_unlisted(double dt_now, double v_max) {
   constexpr double kInf = std::numeric_limits<double>::infinity();
   const std::size_t nt = s_.total();
   const SchemeParams& prm = params_;
-  double x0 = kInf, y0 = kInf, x1 = -kInf, y1 = -kInf;
-  for (std::size_t i = 0; i < nt; ++i) {
-    x0 = std::min(x0, s_.x[i]);
-    x1 = std::max(x1, s_.x[i]);
-    y0 = std::min(y0, s_.y[i]);
-    y1 = std::max(y1, s_.y[i]);
-  }
+  Box span;
+  for (std::size_t i = 0; i < nt; ++i) span.widen(s_.x[i], s_.y[i]);
+  const double x0 = span.x_lo, x1 = span.x_hi, y0 = span.y_lo, y1 = span.y_hi;
   double side = std::max(reach_max_, 1e-300);
   // At most about 4 cells per point, however far a particle has flown.
   const double per_point = 4.0 * static_cast<double>(nt) + 16.0;
@@ -1685,14 +1676,8 @@ void GasDynamics::refine_unlisted(double dt_now, double v_max) {
   for (std::size_t i = 0; i < nt; ++i) {
     const auto [cx, cy] = cell_of(s_.x[i], s_.y[i]);
     ContactCell& c = cells[cy * ncx + cx];
-    c.x0 = std::min(c.x0, s_.x[i]);
-    c.x1 = std::max(c.x1, s_.x[i]);
-    c.y0 = std::min(c.y0, s_.y[i]);
-    c.y1 = std::max(c.y1, s_.y[i]);
-    c.vx0 = std::min(c.vx0, s_.vx[i]);
-    c.vx1 = std::max(c.vx1, s_.vx[i]);
-    c.vy0 = std::min(c.vy0, s_.vy[i]);
-    c.vy1 = std::max(c.vy1, s_.vy[i]);
+    c.pos.widen(s_.x[i], s_.y[i]);
+    c.vel.widen(s_.vx[i], s_.vy[i]);
   }
   auto near_periodic_face = [&](const AxisBoundary& ab, double q, double reach) {
     return ab.kind == BoundaryKind::periodic && (q - ab.lo_m < reach || ab.hi_m - q < reach);
@@ -1709,7 +1694,7 @@ void GasDynamics::refine_unlisted(double dt_now, double v_max) {
           const double h = s_.h[i], two_h = kSupport * h, xi = s_.x[i], yi = s_.y[i];
           const double vxi = s_.vx[i], vyi = s_.vy[i], ci = s_.cs[i];
           const double ch = prm.courant * h;
-          const double gap = std::max(0.0, reach_build_[i] + pad_ - drift_now_ - two_h);
+          const double gap = unlisted_gap(i);
           const double v_any = std::sqrt(vxi * vxi + vyi * vyi) + v_max;
           const double horizon = two_h + v_any * dt_now;  // matter beyond cannot reach the support
           if (near_periodic_face(bounds_.x, xi, horizon) ||
@@ -1720,13 +1705,13 @@ void GasDynamics::refine_unlisted(double dt_now, double v_max) {
           const auto [cc, cd] = cell_of(xi + horizon, yi + horizon);
           for (std::size_t cy = cb; cy <= cd; ++cy)
             for (std::size_t cx = ca; cx <= cc; ++cx) {
-              const ContactCell& c = cells[cy * ncx + cx];
-              if (c.x0 > c.x1) continue;  // empty
-              const double dx = std::max({0.0, c.x0 - xi, xi - c.x1});
-              const double dy = std::max({0.0, c.y0 - yi, yi - c.y1});
+              const Box &p = cells[cy * ncx + cx].pos, &v = cells[cy * ncx + cx].vel;
+              if (p.empty()) continue;
+              const double dx = std::max({0.0, p.x_lo - xi, xi - p.x_hi});
+              const double dy = std::max({0.0, p.y_lo - yi, yi - p.y_hi});
               const double d = std::sqrt(dx * dx + dy * dy);
-              const double wx = std::max(std::abs(c.vx0 - vxi), std::abs(c.vx1 - vxi));
-              const double wy = std::max(std::abs(c.vy0 - vyi), std::abs(c.vy1 - vyi));
+              const double wx = std::max(std::abs(v.x_lo - vxi), std::abs(v.x_hi - vxi));
+              const double wy = std::max(std::abs(v.y_lo - vyi), std::abs(v.y_hi - vyi));
               const double w = std::sqrt(wx * wx + wy * wy);
               if (w > 0.0) t = std::min(t, std::max(gap, d - two_h) / w + ch / contact_vsig(ci, w));
             }

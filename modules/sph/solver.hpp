@@ -16,6 +16,7 @@
 //    Sec. 2.3.1), one global step chosen every step from a Courant, a force and an energy
 //    criterion (Phantom Eqs. 72-74; the energy criterion keeps u > 0 in rarefactions).
 // Boundaries: reflecting walls by mirror images, periodic axes by periodic images.
+#include <algorithm>
 #include <array>
 #include <cstddef>
 #include <cstdint>
@@ -234,6 +235,7 @@ class GasDynamics {
   void fill_density_pack();
   void refine_unlisted(double dt_now, double v_max);
   double contact_vsig(double c_a, double w) const;
+  double unlisted_gap(std::size_t i) const;
 
   GasStore& s_;
   std::vector<Eos> eos_;
@@ -277,10 +279,20 @@ class GasDynamics {
   };
   DriftBound drift_bounds();
   /// The local drift bound's grid and working memory.
+  /// The box around a set of 2D points (positions, displacements or velocities); empty until
+  /// the first point widens it.
+  struct Box {
+    static constexpr double kInf = std::numeric_limits<double>::infinity();
+    double x_lo = kInf, x_hi = -kInf, y_lo = kInf, y_hi = -kInf;
+    void widen(double x, double y) {
+      x_lo = std::min(x_lo, x);
+      x_hi = std::max(x_hi, x);
+      y_lo = std::min(y_lo, y);
+      y_hi = std::max(y_hi, y);
+    }
+    bool empty() const { return x_lo > x_hi; }
+  };
   struct DriftGrid {
-    struct Box {
-      double x_lo, x_hi, y_lo, y_hi;
-    };
     struct Point {
       double x, y, dx, dy;
     };
@@ -325,9 +337,7 @@ class GasDynamics {
   bool unlisted_cut_ = false;          ///< contact_dt: unlisted matter set its bound
   /// A cell of contact_dt's grid: the box of its points' positions and of their velocities.
   struct ContactCell {
-    static constexpr double kInf = std::numeric_limits<double>::infinity();
-    double x0 = kInf, x1 = -kInf, y0 = kInf, y1 = -kInf;
-    double vx0 = kInf, vx1 = -kInf, vy0 = kInf, vy1 = -kInf;
+    Box pos, vel;
   };
   std::vector<ContactCell> scratch_contact_cells_;
   std::vector<std::uint32_t> scratch_exposed_;  ///< contact_dt: the exposed particles
