@@ -7,7 +7,8 @@ add_library(rockblast_sph STATIC
   sph_module.cpp
   exact/riemann.cpp
   exact/sedov.cpp
-  exact/shear_layer.cpp)
+  exact/shear_layer.cpp
+  exact/euler1d.cpp)
 target_include_directories(rockblast_sph PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(rockblast_sph PUBLIC rockblast_engine TBB::tbb)
 set_property(GLOBAL APPEND PROPERTY ROCKBLAST_MODULES rockblast_sph)

@@ -133,6 +133,37 @@ Problem shock_tube(const TubeSpec& t, const SchemeParams& params) {
   return pb;
 }
 
+Problem blast_waves(const BlastWavesSpec& b, const SchemeParams& params) {
+  if (!(b.x_lo < b.x_left && b.x_left < b.x_right && b.x_right < b.x_hi))
+    throw std::invalid_argument("blast_waves: need x_lo < x_left < x_right < x_hi");
+  if (!(b.rho > 0.0 && b.p_left > 0.0 && b.p_mid > 0.0 && b.p_right > 0.0))
+    throw std::invalid_argument("blast_waves: density and pressures must be > 0");
+  if (b.n_along < 2 || b.n_along % 2)
+    throw std::invalid_argument("blast_waves: n_along must be even and >= 2");
+  // The shock tube's lattice with one state on both sides of a diaphragm midway between the
+  // walls: one lattice of spacing 1 / n_along, then the three bands of pressure.
+  TubeSpec t;
+  t.left = t.right = {b.rho, 0.0, b.p_mid};
+  t.gamma = b.gamma;
+  t.n_along = b.n_along;
+  t.rows_low = b.rows;
+  t.x_lo = b.x_lo;
+  t.x_hi = b.x_hi;
+  t.x0 = 0.5 * (b.x_lo + b.x_hi);
+  t.pressure_step_spacings = 0.0;
+  Problem pb = shock_tube(t, params);
+  GasStore& s = pb.store;
+  for (std::size_t i = 0; i < s.count; ++i) s.u[i] = b.pressure(s.x[i]) / ((b.gamma - 1.0) * b.rho);
+  pb.initial_pressure = [b](double x, double) { return b.pressure(x); };
+  return pb;
+}
+
+exact::Euler1d blast_waves_reference(const BlastWavesSpec& b, int cells) {
+  return exact::Euler1d(cells, b.x_lo, b.x_hi, b.gamma, [&](double x) {
+    return exact::Primitive{b.rho, 0.0, b.pressure(x)};
+  });
+}
+
 Problem sedov(const SedovSpec& s, const SchemeParams& params) {
   Problem pb;
   pb.params = params;

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "modules/sph/exact/euler1d.hpp"
 #include "modules/sph/exact/riemann.hpp"
 #include "modules/sph/exact/shear_layer.hpp"
 #include "modules/sph/exact/square.hpp"
@@ -70,6 +71,33 @@ struct TubeSpec {
   double pressure_step_spacings = 1.0;
 };
 Problem shock_tube(const TubeSpec& spec, const SchemeParams& params);
+
+/// Woodward & Colella's interacting blast waves (J. Comput. Phys. 54, 115, 1984, Sec. IVa): gas
+/// at rest at one density between reflecting walls at x_lo and x_hi, at p_left on [x_lo,
+/// x_left), p_mid on [x_left, x_right) and p_right on [x_right, x_hi] (sharp steps). Two blasts
+/// of pressure ratio 1e5 and 1e4 run into the cold gas, reflect from the walls and collide at
+/// about t = 0.028; at t_end = 0.038 the densest gas, about 6.5 times the initial density, sits
+/// near x = 0.77. No exact solution exists: exact::Euler1d on a fine grid is the reference
+/// (blast_waves_reference). The lattice is the shock tube's (TubeSpec): n_along particles per
+/// unit length in each row, `rows` rows across a periodic strip.
+struct BlastWavesSpec {
+  double gamma = 1.4;
+  double rho = 1.0;
+  double p_left = 1000.0, p_mid = 0.01, p_right = 100.0;
+  double x_lo = 0.0, x_left = 0.1, x_right = 0.9, x_hi = 1.0;
+  double t_end_s = 0.038;
+  int n_along = 400;  ///< even
+  int rows = 6;       ///< even
+  /// Pressure at x (the three bands).
+  double pressure(double x) const { return x < x_left ? p_left : (x < x_right ? p_mid : p_right); }
+};
+/// Throws std::invalid_argument unless x_lo < x_left < x_right < x_hi, the density and
+/// pressures are > 0, and n_along and rows are even and >= 2.
+Problem blast_waves(const BlastWavesSpec& spec, const SchemeParams& params);
+/// The reference of the same problem: exact::Euler1d with `cells` cells over [x_lo, x_hi], at
+/// t = 0 (advance it to the time wanted). Measured on its own grid at t = 0.038 (L1 of the
+/// density against 8,000 cells): 0.046 / 0.022 / 0.0087 at 1,000 / 2,000 / 4,000 cells.
+exact::Euler1d blast_waves_reference(const BlastWavesSpec& spec, int cells);
 
 enum class Layout { square, hex, glass };
 

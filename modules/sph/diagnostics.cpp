@@ -10,12 +10,60 @@
 
 namespace rb::sph::diag {
 
-TubeErrors tube_errors(const GasStore& s, const exact::RiemannSolution& ex, double t, double x0,
-                       double lo, double hi) {
-  TubeErrors e;
+ProfileErrors profile_errors(const GasStore& s, const Profile1d& ref, double lo, double hi,
+                             double bin) {
+  ProfileErrors e;
   double vol = 0.0, sr = 0.0, su = 0.0, sp = 0.0, spart = 0.0;
   e.min_rho = 1e300;
   e.min_u_internal = 1e300;
+  const std::size_t nb = bin > 0.0 ? static_cast<std::size_t>(std::ceil((hi - lo) / bin)) : 0;
+  std::vector<double> bsum(nb, 0.0);
+  std::vector<int> bcnt(nb, 0);
+  for (std::size_t i = 0; i < s.count; ++i) {
+    e.min_rho = std::min(e.min_rho, s.rho[i]);
+    e.min_u_internal = std::min(e.min_u_internal, s.u[i]);
+    const double x = s.x[i];
+    if (!(x >= lo && x <= hi)) continue;
+    const exact::Primitive w = ref(x);
+    const double v = s.m[i] / s.rho[i];
+    vol += v;
+    sr += v * std::abs(s.rho[i] - w.rho);
+    su += v * std::abs(s.vx[i] - w.u);
+    sp += v * std::abs(s.p[i] - w.p);
+    spart += std::abs(s.rho[i] - w.rho);
+    ++e.n_window;
+    if (nb) {
+      const auto k = std::min(nb - 1, static_cast<std::size_t>((x - lo) / bin));
+      bsum[k] += s.rho[i];
+      ++bcnt[k];
+    }
+  }
+  if (vol > 0.0) {
+    e.l1_rho = sr / vol;
+    e.l1_u = su / vol;
+    e.l1_p = sp / vol;
+  }
+  if (e.n_window) e.l1_rho_particle = spart / static_cast<double>(e.n_window);
+  for (std::size_t k = 0; k < nb; ++k)
+    if (bcnt[k] && bsum[k] / bcnt[k] > e.peak_rho) {
+      e.peak_rho = bsum[k] / bcnt[k];
+      e.x_peak = lo + (static_cast<double>(k) + 0.5) * bin;
+    }
+  return e;
+}
+
+TubeErrors tube_errors(const GasStore& s, const exact::RiemannSolution& ex, double t, double x0,
+                       double lo, double hi) {
+  TubeErrors e;
+  const ProfileErrors pe = profile_errors(
+      s, [&](double x) { return ex.sample((x - x0) / t); }, lo, hi);
+  e.l1_rho = pe.l1_rho;
+  e.l1_rho_particle = pe.l1_rho_particle;
+  e.l1_u = pe.l1_u;
+  e.l1_p = pe.l1_p;
+  e.n_window = pe.n_window;
+  e.min_rho = pe.min_rho;
+  e.min_u_internal = pe.min_u_internal;
   // Exact post-shock state and wave positions for the overshoot measure (a right-moving shock
   // when p* > p_R, as for Sod and the strong-shock tube).
   const double xs = x0 + ex.right_front_speed() * t, xc = x0 + ex.u_star() * t;
@@ -23,19 +71,7 @@ TubeErrors tube_errors(const GasStore& s, const exact::RiemannSolution& ex, doub
   const bool shock = !ex.vacuum_generated() && post.rho > 0.0 &&
                      post.p > ex.sample(ex.right_front_speed() + 1.0).p * (1.0 + 1e-9);
   for (std::size_t i = 0; i < s.count; ++i) {
-    e.min_rho = std::min(e.min_rho, s.rho[i]);
-    e.min_u_internal = std::min(e.min_u_internal, s.u[i]);
     const double x = s.x[i];
-    if (x >= lo && x <= hi) {
-      const exact::Primitive w = ex.sample((x - x0) / t);
-      const double v = s.m[i] / s.rho[i];
-      vol += v;
-      sr += v * std::abs(s.rho[i] - w.rho);
-      su += v * std::abs(s.vx[i] - w.u);
-      sp += v * std::abs(s.p[i] - w.p);
-      spart += std::abs(s.rho[i] - w.rho);
-      ++e.n_window;
-    }
     if (shock && x > xc + 4.0 * s.h[i] && x < xs + 4.0 * s.h[i]) {
       e.particle_excess_rho = std::max(e.particle_excess_rho, (s.rho[i] - post.rho) / post.rho);
       e.particle_excess_u = std::max(e.particle_excess_u, (s.vx[i] - post.u) / post.u);
@@ -78,12 +114,6 @@ TubeErrors tube_errors(const GasStore& s, const exact::RiemannSolution& ex, doub
       e.overshoot_p = std::max(e.overshoot_p, ((cp[b] - cp[a]) / c - post.p) / post.p);
     }
   }
-  if (vol > 0.0) {
-    e.l1_rho = sr / vol;
-    e.l1_u = su / vol;
-    e.l1_p = sp / vol;
-  }
-  if (e.n_window) e.l1_rho_particle = spart / static_cast<double>(e.n_window);
   return e;
 }
 

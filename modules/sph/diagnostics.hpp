@@ -5,6 +5,7 @@
 // particles is reported alongside.
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <span>
 
 #include "modules/sph/exact/gresho.hpp"
@@ -15,6 +16,22 @@
 #include "modules/sph/gas_store.hpp"
 
 namespace rb::sph::diag {
+
+/// Errors along x against a 1D reference, exact or computed (a tube is a 1D problem): the
+/// reference state at x.
+using Profile1d = std::function<exact::Primitive(double)>;
+struct ProfileErrors {
+  double l1_rho = 0.0;            ///< volume-weighted window average
+  double l1_rho_particle = 0.0;   ///< particle mean in the window
+  double l1_u = 0.0, l1_p = 0.0;  ///< volume-weighted, velocity and pressure
+  std::size_t n_window = 0;
+  /// The densest slab: the largest mean density over the particles in a slab [x_lo + k bin,
+  /// x_lo + (k + 1) bin) across the strip, and its centre (0 if bin_m is 0).
+  double peak_rho = 0.0, x_peak = 0.0;
+  double min_rho = 0.0, min_u_internal = 0.0;  ///< over all particles
+};
+ProfileErrors profile_errors(const GasStore& s, const Profile1d& ref, double window_lo,
+                             double window_hi, double bin_m = 0.0);
 
 struct TubeErrors {
   double l1_rho = 0.0;            ///< volume-weighted window average
