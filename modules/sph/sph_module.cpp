@@ -177,8 +177,9 @@ SphModule::SphModule(const CaseNode& node, Scene& scene) : scene_(scene) {
   const SchemeParams params = read_scheme(node);
 
   const CaseNode su = node.object("setup");
-  setup_kind_ = su.choice("kind", {"shock_tube", "sedov", "gresho_vortex", "pressure_square",
-                                   "kelvin_helmholtz", "noh", "disc", "rectangle"});
+  setup_kind_ =
+      su.choice("kind", {"shock_tube", "blast_waves", "sedov", "gresho_vortex", "pressure_square",
+                         "kelvin_helmholtz", "noh", "disc", "rectangle"});
   const std::string mat = su.choice_or("material", material_names_, material_names_.front());
   const auto mat_index = static_cast<std::uint32_t>(
       std::find(material_names_.begin(), material_names_.end(), mat) - material_names_.begin());
@@ -211,6 +212,37 @@ SphModule::SphModule(const CaseNode& node, Scene& scene) : scene_(scene) {
     }
     tube_.pressure_step_spacings = su.number_or("pressure_step_spacings", tube_.pressure_step_spacings, non_negative());
     pb = cases::shock_tube(tube_, params);
+  } else if (setup_kind_ == "blast_waves") {
+    blasts_.gamma = gamma;
+    blasts_.rho = su.number("density_kg_per_m3", positive());
+    const auto p = su.numbers("pressures_pa", 3, positive());
+    blasts_.p_left = p[0];
+    blasts_.p_mid = p[1];
+    blasts_.p_right = p[2];
+    const auto w = su.numbers("walls_m", 2, any_number());
+    const auto x = su.numbers("interfaces_m", 2, any_number());
+    if (!(w[1] > w[0])) su.fail("walls_m", "the second wall must lie to the right of the first");
+    if (!(w[0] < x[0] && x[0] < x[1] && x[1] < w[1]))
+      su.fail("interfaces_m", "needs two increasing positions strictly between the walls");
+    blasts_.x_lo = w[0];
+    blasts_.x_left = x[0];
+    blasts_.x_right = x[1];
+    blasts_.x_hi = w[1];
+    blasts_.n_along = static_cast<int>(su.integer("particles_per_m", between(8, 1e6)));
+    if (blasts_.n_along % 2)
+      su.fail("particles_per_m", "must be even (the lattice is laid from the middle out)");
+    blasts_.rows = static_cast<int>(su.integer_or("rows", 6, between(2, 1e4)));
+    if (blasts_.rows % 2)
+      su.fail("rows", "must be even (hexagonal rows tile the periodic strip in pairs)");
+    const double half = 0.5 * (w[1] - w[0]) * blasts_.n_along;
+    if (std::abs(half - std::round(half)) > 1e-9 * half)
+      su.fail("particles_per_m",
+              "must put a whole number of particles between each wall and the middle of the "
+              "tube: half the tube's length times particles_per_m is " +
+                  std::to_string(half) + "; choose particles_per_m so that it is whole");
+    blasts_reference_cells_ =
+        static_cast<int>(su.integer_or("reference_cells", 4000, between(100, 1e6)));
+    pb = cases::blast_waves(blasts_, params);
   } else if (setup_kind_ == "sedov") {
     sedov_.gamma = gamma;
     sedov_.energy_j = su.number("energy_j_per_m", positive());
@@ -338,9 +370,9 @@ SphModule::SphModule(const CaseNode& node, Scene& scene) : scene_(scene) {
   }
   for (std::size_t i = 0; i < pb.store.count; ++i) pb.store.material[i] = mat_index;
   if (auto b = node.object_opt("boundaries")) {
-    if (setup_kind_ == "shock_tube" || setup_kind_ == "sedov" || setup_kind_ == "gresho_vortex" ||
-        setup_kind_ == "pressure_square" || setup_kind_ == "kelvin_helmholtz" ||
-        setup_kind_ == "noh")
+    if (setup_kind_ == "shock_tube" || setup_kind_ == "blast_waves" || setup_kind_ == "sedov" ||
+        setup_kind_ == "gresho_vortex" || setup_kind_ == "pressure_square" ||
+        setup_kind_ == "kelvin_helmholtz" || setup_kind_ == "noh")
       b->fail("x", "the " + setup_kind_ + " set-up defines its own boundaries; remove \"boundaries\"");
     pb.bounds.x = read_axis(*b, "x");
     pb.bounds.y = read_axis(*b, "y");
@@ -570,6 +602,29 @@ void SphModule::summarize(nlohmann::json& out) const {
       out["l1_density_window_kg_per_m3"] = e.l1_rho;
       out["density_overshoot"] = e.overshoot_rho;
     }
+  } else if (setup_kind_ == "blast_waves" && tt > 0) {
+    // No exact solution: the fine-grid Godunov run (exact/euler1d.hpp) to the same time.
+    exact::Euler1d ref = cases::blast_waves_reference(blasts_, blasts_reference_cells_);
+    ref.advance_to(tt);
+    const auto e = diag::profile_errors(
+        scene_.gas, [&](double x) { return ref.sample(x); }, blasts_.x_lo, blasts_.x_hi,
+        2.0 / blasts_.n_along);
+    double peak = 0.0, x_peak = 0.0;
+    for (int i = 0; i < ref.cells(); ++i)
+      if (ref.state(i).rho > peak) {
+        peak = ref.state(i).rho;
+        x_peak = ref.centre_m(i);
+      }
+    out["reference_cells"] = ref.cells();
+    out["l1_density_kg_per_m3"] = e.l1_rho;
+    out["l1_velocity_m_per_s"] = e.l1_u;
+    out["l1_pressure_pa"] = e.l1_p;
+    out["peak_density_kg_per_m3"] = e.peak_rho;
+    out["peak_position_m"] = e.x_peak;
+    out["reference_peak_density_kg_per_m3"] = peak;
+    out["reference_peak_position_m"] = x_peak;
+    out["min_density_kg_per_m3"] = e.min_rho;
+    out["min_specific_energy_j_per_kg"] = e.min_u_internal;
   } else if (setup_kind_ == "sedov" && tt > 0) {
     const exact::SedovSolution ex(sedov_.gamma, 2);
     const auto e = diag::sedov_errors(scene_.gas, ex, tt, sedov_.energy_j, sedov_.rho0,

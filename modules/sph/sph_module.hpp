@@ -62,6 +62,8 @@ class SphModule final : public Module {
   // For verification set-ups: what to compare with at the end.
   std::string setup_kind_;
   cases::TubeSpec tube_;
+  cases::BlastWavesSpec blasts_;
+  int blasts_reference_cells_ = 0;
   cases::SedovSpec sedov_;
   std::vector<double> sedov_initial_r2_;  ///< by particle id, for the moment blast radius
   cases::ChargeSpec charge_;
