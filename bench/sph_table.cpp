@@ -1,5 +1,6 @@
 // Whole-case speed against error for the gas module
-// (bench_sph --table [--quick] [--only sod|sedov|noh|gresho|square|kh|charge] [--repeat N]
+// (bench_sph --table [--quick] [--only sod|sedov|noh|gresho|square|kh|charge|blasts]
+//  [--repeat N]
 //  [--csv FILE]
 //  [--dissipation viscosity|riemann] [--kernel cubic_spline|wendland_c2] [--conductivity A]
 //  [--switch on|off]):
@@ -10,7 +11,9 @@
 // Gresho-Chan vortex at 32, 64 and 128 particles per unit length, and with --only square the
 // pressure-equilibrium square at the same resolutions, and with --only kh the Kelvin-Helmholtz
 // shear layers at 64, 128 and 256, and with --only charge the paper's PETN charge expanding
-// into vacuum at 2,430 (the paper's), 9,720 and 38,880 particles, on 1 and 2 threads. The two
+// into vacuum at 2,430 (the paper's), 9,720 and 38,880 particles, and with --only blasts
+// Woodward and Colella's interacting blast waves at 200 to 1,600 particles per unit length along
+// the tube, on 1 and 2 threads. The two
 // thread counts must give the same state hash (printed); the time per particle-step is the stepping
 // wall time over (gas particles x steps), and beside it the process CPU time (all threads) over the
 // same, which a loaded machine inflates less. With
@@ -76,8 +79,10 @@ void fill_cost(const GasDynamics& g, const cases::Problem& pb, const cases::RunR
 }
 
 // Runs the problem to t_end (on the threads the caller allows) and fills the row's cost fields.
-std::unique_ptr<GasDynamics> run_timed(cases::Problem& pb, double t_end, Row& r) {
+std::unique_ptr<GasDynamics> run_timed(cases::Problem& pb, double t_end, Row& r,
+                                       Totals* at_start = nullptr) {
   auto g = cases::make_solver(pb);
+  if (at_start) *at_start = g->totals();
   const std::clock_t c0 = std::clock();
   const cases::RunResult rr = cases::run_to(*g, t_end);
   fill_cost(*g, pb, rr, static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC, r);
@@ -252,6 +257,28 @@ Row run_charge(int n, int threads) {
   return r;
 }
 
+// Woodward and Colella's interacting blast waves (cases::blast_waves) at n_along particles per
+// unit length to t = 0.038, against the Godunov reference `ref` at that time.
+Row run_blasts(int n_along, int threads, const exact::Euler1d& ref) {
+  tbb::global_control gc(tbb::global_control::max_allowed_parallelism, threads);
+  cases::BlastWavesSpec b;
+  b.n_along = n_along;
+  cases::Problem pb = cases::blast_waves(b, scheme());
+  Row r{.name = "blasts", .resolution = n_along, .threads = threads};
+  Totals t0;  // after the first density pass, which sets u from the bands' pressures
+  const auto g = run_timed(pb, b.t_end_s, r, &t0);
+  const diag::ProfileErrors e = diag::profile_errors(
+      pb.store, [&](double x) { return ref.sample(x); }, b.x_lo, b.x_hi, 2.0 / n_along);
+  double peak = 0.0;
+  for (int i = 0; i < ref.cells(); ++i) peak = std::max(peak, ref.state(i).rho);
+  r.l1 = e.l1_rho;
+  r.l1_particle = e.l1_u;
+  r.extra1 = e.peak_rho / peak;
+  r.extra2 = e.min_rho;
+  r.extra3 = g->totals().energy_j() / t0.energy_j() - 1.0;
+  return r;
+}
+
 // A two-way option's value: false for `first`, true for `second`; anything else is reported
 // (naming the choices) and gives no value.
 std::optional<bool> pick(const char* option, const char* value, const char* first,
@@ -368,6 +395,15 @@ int sph_table_main(int argc, char** argv) {
   if (only == "square")
     for (int n : quick ? std::vector<int>{32} : std::vector<int>{32, 64, 128})
       for (int t : {1, 2}) emit(best_of([&] { return run_square(n, t); }));
+  if (only == "blasts") {
+    // The reference once for every row: 8,000 cells (its own L1 error, against itself on
+    // 16,000, about 0.005).
+    const cases::BlastWavesSpec b;
+    exact::Euler1d ref = cases::blast_waves_reference(b, quick ? 2000 : 8000);
+    ref.advance_to(b.t_end_s);
+    for (int n : quick ? std::vector<int>{200} : std::vector<int>{200, 400, 800, 1600})
+      for (int t : {1, 2}) emit(best_of([&] { return run_blasts(n, t, ref); }));
+  }
   if (only == "charge")
     for (int n : quick ? std::vector<int>{2430} : std::vector<int>{2430, 9720, 38880})
       for (int t : {1, 2}) emit(best_of([&] { return run_charge(n, t); }));
@@ -387,7 +423,9 @@ int sph_table_main(int argc, char** argv) {
       "|v - v0| in Mach units; charge (res = particles, until the exact front has moved 1.5 "
       "radii): L1rho = energy error dE/E, L1alt = distance the outermost particle travelled / "
       "the exact front's, x1 = its radial speed / c0, x2 = |momentum| (kg m/s per m), x3 = "
-      "smallest u / u0; kh (res = particles per unit length, t = 0.6): L1rho = growth rate "
+      "smallest u / u0; blasts (res = particles per unit length, t = 0.038, against the Godunov "
+      "reference on 8,000 cells): L1alt = L1 of the velocity, x1 = densest slab / the "
+      "reference's peak, x2 = smallest density, x3 = dE/E; kh (res = particles per unit length, t = 0.6): L1rho = growth rate "
       "fitted over t = 0.1-0.6 / linear theory, L1alt = that rate (1/s), x1 = linear theory's "
       "rate, x2 = lower / upper layer's mode - 1, x3 = the mode's size at t = 0.6 (m/s); ns:nbr, "
       "ns:rho, ns:frc = wall "
