@@ -1647,40 +1647,86 @@ double GasDynamics::contact_dt(double dt_now) {
 }
 
 // The unlisted-matter bound of contact_dt from a grid of the current positions (particles and
-// images), cells of side the largest reach + pad: matter in a cell at distance d from exposed
-// particle a closes at most at w_c = max |v - v_a| over the cell's velocity box, so dt <=
-// max(gap_a, d - 2 h_a) / w_c + C h_a / v_sig(w_c), over the cells that could reach a within
-// the step. Near a periodic face, where matter beyond the image layer is in no cell, the bound
-// with |v_a| + max |v| stays.
+// images), cells of side about the largest reach + pad: matter in a cell at distance d from
+// exposed particle a closes at most at w_c = max |v - v_a| over the cell's velocity box, so dt <=
+// max(gap_a, d - 2 h_a) / w_c + C h_a / v_sig(w_c), over the cells that could reach a within the
+// step. A periodic axis wraps: its cells tile the period, a point is filed by its position
+// wrapped into it (an image with its source), and a is measured against every copy of a cell
+// within its reach, however many periods away. So the bound sees all matter, also the copies
+// that no image stands for (a copy without an image was built at least R_a + pad from a, as
+// unlisted matter is).
 void GasDynamics::refine_unlisted(double dt_now, double v_max) {
   constexpr double kInf = std::numeric_limits<double>::infinity();
   const std::size_t nt = s_.total();
   const SchemeParams& prm = params_;
   Box span;
   for (std::size_t i = 0; i < nt; ++i) span.widen(s_.x[i], s_.y[i]);
-  const double x0 = span.x_lo, x1 = span.x_hi, y0 = span.y_lo, y1 = span.y_hi;
+  // Per axis: its origin, length, cells and their side; periodic axes span their period.
+  struct Axis {
+    bool periodic;
+    double lo, len;
+    std::size_t cells = 1;
+    double side = 1.0;
+  };
+  Axis ax[2] = {{bounds_.x.kind == BoundaryKind::periodic, span.x_lo, span.x_hi - span.x_lo},
+                {bounds_.y.kind == BoundaryKind::periodic, span.y_lo, span.y_hi - span.y_lo}};
+  for (int k = 0; k < 2; ++k) {
+    const AxisBoundary& ab = k == 0 ? bounds_.x : bounds_.y;
+    if (ax[k].periodic) {
+      ax[k].lo = ab.lo_m;
+      ax[k].len = ab.hi_m - ab.lo_m;
+    }
+  }
   double side = std::max(reach_max_, 1e-300);
   // At most about 4 cells per point, however far a particle has flown.
   const double per_point = 4.0 * static_cast<double>(nt) + 16.0;
-  const double cells_wanted = ((x1 - x0) / side + 1.0) * ((y1 - y0) / side + 1.0);
+  const double cells_wanted = (ax[0].len / side + 1.0) * (ax[1].len / side + 1.0);
   if (cells_wanted > per_point) side *= std::sqrt(cells_wanted / per_point);
-  const auto ncx = static_cast<std::size_t>((x1 - x0) / side) + 1;
-  const auto ncy = static_cast<std::size_t>((y1 - y0) / side) + 1;
-  std::vector<ContactCell>& cells = scratch_contact_cells_;
-  cells.assign(ncx * ncy, ContactCell{});
-  auto cell_of = [&](double x, double y) {
-    const double fx = std::clamp((x - x0) / side, 0.0, static_cast<double>(ncx - 1));
-    const double fy = std::clamp((y - y0) / side, 0.0, static_cast<double>(ncy - 1));
-    return std::pair{static_cast<std::size_t>(fx), static_cast<std::size_t>(fy)};
+  for (Axis& a : ax) {
+    if (a.periodic) {
+      a.cells = std::max<std::size_t>(1, static_cast<std::size_t>(a.len / side));
+      a.side = a.len / static_cast<double>(a.cells);
+    } else {
+      a.cells = static_cast<std::size_t>(a.len / side) + 1;
+      a.side = side;
+    }
+  }
+  // A coordinate wrapped into a periodic axis's period (others unchanged), and its cell.
+  auto wrapped = [](const Axis& a, double q) {
+    return a.periodic ? q - a.len * std::floor((q - a.lo) / a.len) : q;
   };
+  auto cell_index = [](const Axis& a, double q) {
+    const double f =
+        std::clamp(std::floor((q - a.lo) / a.side), 0.0, static_cast<double>(a.cells - 1));
+    return static_cast<std::size_t>(f);
+  };
+  const std::size_t ncx = ax[0].cells;
+  std::vector<ContactCell>& cells = scratch_contact_cells_;
+  cells.assign(ncx * ax[1].cells, ContactCell{});
   for (std::size_t i = 0; i < nt; ++i) {
-    const auto [cx, cy] = cell_of(s_.x[i], s_.y[i]);
-    ContactCell& c = cells[cy * ncx + cx];
-    c.pos.widen(s_.x[i], s_.y[i]);
+    const double x = wrapped(ax[0], s_.x[i]), y = wrapped(ax[1], s_.y[i]);
+    ContactCell& c = cells[cell_index(ax[1], y) * ncx + cell_index(ax[0], x)];
+    c.pos.widen(x, y);
     c.vel.widen(s_.vx[i], s_.vy[i]);
   }
-  auto near_periodic_face = [&](const AxisBoundary& ab, double q, double reach) {
-    return ab.kind == BoundaryKind::periodic && (q - ab.lo_m < reach || ab.hi_m - q < reach);
+  // The cells a particle at q reaches within `horizon` along an axis: unwrapped indices (a
+  // periodic axis's run through its copies; the others clamp to the grid).
+  struct Run {
+    std::int64_t first, last;
+  };
+  auto run_of = [](const Axis& a, double q, double horizon) {
+    const double f0 = std::floor((q - horizon - a.lo) / a.side);
+    const double f1 = std::floor((q + horizon - a.lo) / a.side);
+    if (a.periodic) return Run{static_cast<std::int64_t>(f0), static_cast<std::int64_t>(f1)};
+    const double top = static_cast<double>(a.cells - 1);
+    return Run{static_cast<std::int64_t>(std::clamp(f0, 0.0, top)),
+               static_cast<std::int64_t>(std::clamp(f1, 0.0, top))};
+  };
+  // An unwrapped index's cell and the shift of that copy.
+  auto copy_of = [](const Axis& a, std::int64_t c) {
+    const auto n = static_cast<std::int64_t>(a.cells);
+    const std::int64_t w = ((c % n) + n) % n;
+    return std::pair{static_cast<std::size_t>(w), static_cast<double>((c - w) / n) * a.len};
   };
   const std::vector<std::uint32_t>& who = scratch_exposed_;
   std::vector<double>& t_out = scratch_contact_t_;
@@ -1697,24 +1743,23 @@ void GasDynamics::refine_unlisted(double dt_now, double v_max) {
           const double gap = unlisted_gap(i);
           const double v_any = std::sqrt(vxi * vxi + vyi * vyi) + v_max;
           const double horizon = two_h + v_any * dt_now;  // matter beyond cannot reach the support
-          if (near_periodic_face(bounds_.x, xi, horizon) ||
-              near_periodic_face(bounds_.y, yi, horizon))
-            continue;
           double t = kInf;
-          const auto [ca, cb] = cell_of(xi - horizon, yi - horizon);
-          const auto [cc, cd] = cell_of(xi + horizon, yi + horizon);
-          for (std::size_t cy = cb; cy <= cd; ++cy)
-            for (std::size_t cx = ca; cx <= cc; ++cx) {
+          const Run rx = run_of(ax[0], xi, horizon), ry = run_of(ax[1], yi, horizon);
+          for (std::int64_t uy = ry.first; uy <= ry.last; ++uy) {
+            const auto [cy, sy] = copy_of(ax[1], uy);
+            for (std::int64_t ux = rx.first; ux <= rx.last; ++ux) {
+              const auto [cx, sx] = copy_of(ax[0], ux);
               const Box &p = cells[cy * ncx + cx].pos, &v = cells[cy * ncx + cx].vel;
               if (p.empty()) continue;
-              const double dx = std::max({0.0, p.x_lo - xi, xi - p.x_hi});
-              const double dy = std::max({0.0, p.y_lo - yi, yi - p.y_hi});
+              const double dx = std::max({0.0, p.x_lo + sx - xi, xi - p.x_hi - sx});
+              const double dy = std::max({0.0, p.y_lo + sy - yi, yi - p.y_hi - sy});
               const double d = std::sqrt(dx * dx + dy * dy);
               const double wx = std::max(std::abs(v.x_lo - vxi), std::abs(v.x_hi - vxi));
               const double wy = std::max(std::abs(v.y_lo - vyi), std::abs(v.y_hi - vyi));
               const double w = std::sqrt(wx * wx + wy * wy);
               if (w > 0.0) t = std::min(t, std::max(gap, d - two_h) / w + ch / contact_vsig(ci, w));
             }
+          }
           // The listed pairs' term stays; the grid's bound replaces the coarser one.
           t_out[k] = std::min(scratch_contact_listed_[k], t);
         }
