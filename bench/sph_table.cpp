@@ -1,6 +1,6 @@
 // Whole-case speed against error for the gas module
 // (bench_sph --table [--quick] [--only sod|sedov|noh|gresho|square|kh|charge|blasts]
-//  [--repeat N]
+//  [--repeat N] [--profiles FILE]
 //  [--csv FILE]
 //  [--dissipation viscosity|riemann] [--kernel cubic_spline|wendland_c2] [--conductivity A]
 //  [--switch on|off]):
@@ -259,6 +259,10 @@ Row run_charge(int n, int threads) {
 
 // Woodward and Colella's interacting blast waves (cases::blast_waves) at n_along particles per
 // unit length to t = 0.038, against the Godunov reference `ref` at that time.
+// --profiles FILE: the particles' density along the tube at the end of each blast-waves row on 2
+// threads, and the reference's, for tools/plot_blast_waves.py.
+std::string g_profiles;
+
 Row run_blasts(int n_along, int threads, const exact::Euler1d& ref) {
   tbb::global_control gc(tbb::global_control::max_allowed_parallelism, threads);
   cases::BlastWavesSpec b;
@@ -276,6 +280,12 @@ Row run_blasts(int n_along, int threads, const exact::Euler1d& ref) {
   r.extra1 = e.peak_rho / peak;
   r.extra2 = e.min_rho;
   r.extra3 = g->totals().energy_j() / t0.energy_j() - 1.0;
+  if (!g_profiles.empty() && threads == 2)
+    if (FILE* f = std::fopen(g_profiles.c_str(), "a")) {
+      for (std::size_t i = 0; i < pb.store.count; ++i)
+        std::fprintf(f, "sph,%d,%.9g,%.9g\n", n_along, pb.store.x[i], pb.store.rho[i]);
+      std::fclose(f);
+    }
   return r;
 }
 
@@ -300,6 +310,7 @@ int sph_table_main(int argc, char** argv) {
     if (std::strcmp(argv[k], "--only") == 0 && k + 1 < argc) only = argv[++k];
     if (std::strcmp(argv[k], "--csv") == 0 && k + 1 < argc) csv = argv[++k];
     if (std::strcmp(argv[k], "--repeat") == 0 && k + 1 < argc) repeat = std::atoi(argv[++k]);
+    if (std::strcmp(argv[k], "--profiles") == 0 && k + 1 < argc) g_profiles = argv[++k];
     if (std::strcmp(argv[k], "--dissipation") == 0 && k + 1 < argc) {
       const auto riemann = pick("--dissipation", argv[++k], "viscosity", "riemann");
       if (!riemann) return 2;
@@ -401,6 +412,14 @@ int sph_table_main(int argc, char** argv) {
     const cases::BlastWavesSpec b;
     exact::Euler1d ref = cases::blast_waves_reference(b, quick ? 2000 : 8000);
     ref.advance_to(b.t_end_s);
+    if (!g_profiles.empty())
+      if (FILE* f = std::fopen(g_profiles.c_str(), "w")) {
+        std::fprintf(f, "kind,resolution,x_m,density_kg_per_m3\n");
+        for (int i = 0; i < ref.cells(); ++i)
+          std::fprintf(f, "reference,%d,%.9g,%.9g\n", ref.cells(), ref.centre_m(i),
+                       ref.state(i).rho);
+        std::fclose(f);
+      }
     for (int n : quick ? std::vector<int>{200} : std::vector<int>{200, 400, 800, 1600})
       for (int t : {1, 2}) emit(best_of([&] { return run_blasts(n, t, ref); }));
   }
