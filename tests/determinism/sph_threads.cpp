@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 #include <tbb/global_control.h>
 
+#include <cstdio>
+
 #include "modules/sph/cases.hpp"
 #include "modules/sph/diagnostics.hpp"
 
@@ -48,6 +50,35 @@ TEST(SphThreads, ChargesMeetingAcrossVacuumBitIdenticalOnOneAndTwoThreads) {
     for (int k = 0; k < 519; ++k) g->step(g->critical_dt_s());
     EXPECT_GT(g->stats().contact_grids, 0);
     EXPECT_GT(g->stats().contact_limited_steps, 0);
+    hash[threads - 1] = diag::state_hash(pb.store);
+  }
+  EXPECT_EQ(hash[0], hash[1]);
+}
+
+// The blast waves in their 6-row periodic strip, Riemann scheme: the shocks expose particles,
+// and the contact terms' grid, which wraps the strip's periodic axis, is laid in many steps. The
+// same bits on 1 and 2 threads; and the grid, not the coarse bound, decides, so the terms
+// rebuild the rows in only a few of the rebuilds (before the grid wrapped periodic axes: 487 of
+// 634 at 400 per unit length; now 8 of 426).
+TEST(SphThreads, BlastWavesInAPeriodicStripBitIdenticalOnOneAndTwoThreads) {
+  std::uint64_t hash[2] = {};
+  for (const int threads : {1, 2}) {
+    tbb::global_control gc(tbb::global_control::max_allowed_parallelism, threads);
+    SchemeParams p;
+    p.dissipation = Dissipation::riemann;
+    cases::BlastWavesSpec b;
+    b.n_along = 200;
+    cases::Problem pb = cases::blast_waves(b, p);
+    auto g = cases::make_solver(pb);
+    ASSERT_TRUE(cases::run_to(*g, b.t_end_s).error.empty());
+    const SolverStats& st = g->stats();
+    std::printf(
+        "%d thread(s): %lld steps, %lld rebuilds, %lld of them for the contact terms, "
+        "their grid laid in %lld steps\n",
+        threads, static_cast<long long>(st.steps), static_cast<long long>(st.rebuilds),
+        static_cast<long long>(st.contact_rebuilds), static_cast<long long>(st.contact_grids));
+    EXPECT_GT(st.contact_grids, 0);
+    EXPECT_LT(st.contact_rebuilds * 20, st.rebuilds);
     hash[threads - 1] = diag::state_hash(pb.store);
   }
   EXPECT_EQ(hash[0], hash[1]);
