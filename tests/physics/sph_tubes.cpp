@@ -141,5 +141,45 @@ TEST(SphTubes, VacuumExpansionAgainstExactFan) {
   EXPECT_LT(vmax, 1.02 * escape);
 }
 
+// Planar Noh problem (Noh 1987, the planar case): two cold streams (gamma = 5/3, rho = 1, p =
+// 1e-6) meeting at +-1 m/s, to t = 0.2. The exact Riemann solution: two infinitely strong shocks
+// running out at 1/3 m/s and gas at rest behind them at density 4. The gas at the collision
+// point keeps the start-up's excess entropy (wall heating: its density stays below 4). Measured
+// (default scheme): L1(rho) over |x| <= 0.4 0.067 / 0.029 at 200 / 400 along the tube (0.090 at
+// 100), bounds 15 % above; the post-shock density over 0.02 < |x| < 0.05 4.05 at 400 (3.83 at
+// 200), bound 5 % of 4; the core |x| < 0.01 3.7; energy to 9e-5, bound 2e-4.
+TEST(SphTubes, CollidingStreamsMatchThePlanarNohSolution) {
+  const int res[] = {200, 400};
+  const double bound[] = {0.077, 0.034};
+  for (int k = 0; k < 2; ++k) {
+    cases::TubeSpec s;
+    s.gamma = 5.0 / 3.0;
+    s.left = {1.0, 1.0, 1e-6};
+    s.right = {1.0, -1.0, 1e-6};
+    s.n_along = res[k];
+    s.pressure_step_spacings = 0.0;  // no pressure step: the streams meet
+    const TubeRun r = run_tube(s, 0.2);
+    ASSERT_TRUE(r.health.empty()) << r.health;
+    EXPECT_GT(r.err.min_u_internal, 0.0);
+    EXPECT_LT(std::abs(r.t1.energy_j() / r.t0.energy_j() - 1.0), 2e-4);
+    EXPECT_LT(r.err.l1_rho, bound[k]);
+    double vol = 0.0, mass = 0.0;  // the plateau's mean density, m / V
+    for (std::size_t i = 0; i < r.final_state.count; ++i) {
+      const double x = std::abs(r.final_state.x[i]);
+      if (x > 0.02 && x < 0.05) {
+        vol += r.final_state.m[i] / r.final_state.rho[i];
+        mass += r.final_state.m[i];
+      }
+    }
+    std::printf(
+        "planar Noh, %d along the tube: L1(rho) = %.4f, plateau density %.3f (exact 4), "
+        "dE/E %.1e\n",
+        res[k], r.err.l1_rho, mass / vol, r.t1.energy_j() / r.t0.energy_j() - 1.0);
+    if (k == 1) {
+      EXPECT_NEAR(mass / vol, 4.0, 0.2);
+    }
+  }
+}
+
 }  // namespace
 }  // namespace rb::sph

@@ -13,6 +13,7 @@ struct TubeRun {
   Totals t0, t1;
   std::string health;  ///< empty if the run stayed healthy
   std::size_t particles = 0;
+  GasStore final_state;  ///< the gas at t_end (real particles)
 };
 
 inline TubeRun run_tube(const cases::TubeSpec& spec, double t_end, double window = 0.4,
@@ -26,6 +27,7 @@ inline TubeRun run_tube(const cases::TubeSpec& spec, double t_end, double window
   const exact::RiemannSolution ex(spec.left, spec.right, spec.gamma);
   r.err = diag::tube_errors(pb.store, ex, g->time_s(), spec.x0, spec.x0 - window, spec.x0 + window);
   r.particles = pb.store.count;
+  r.final_state = pb.store;
   return r;
 }
 
