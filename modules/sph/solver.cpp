@@ -18,8 +18,10 @@ constexpr double kOmegaFloor = 0.2;
 /// A particle is exposed (its support is partly empty: a free surface, gas flying into vacuum)
 /// when the kernel-weighted centre of its neighbours' mass lies more than this many h from it:
 /// about 0 inside uniform gas, 0.25-0.3 h at the charge's edge (cubic spline), 0.10-0.15 h at
-/// the edge of a gas that has thinned out smoothly, up to 0.45 h in the Sedov shell (measured).
-constexpr double kExposedOffset = 0.10;
+/// the edge of a gas that has thinned out smoothly, 0.09 h at the front of a cold cloud flying
+/// at 7 km/s into another (which 0.1 missed: the two met in one step, +16 % energy), up to
+/// 0.45 h in the Sedov shell (measured).
+constexpr double kExposedOffset = 0.05;
 
 double now_s() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
@@ -995,8 +997,13 @@ void GasDynamics::density_pass(bool& need_rebuild) {
             const double lmax = 0.5 * tr + disc;
             const double ratio = lmax > 0.0 ? std::max(0.5 * tr - disc, 0.0) / lmax : 0.0;
             scratch_ratio_[i] = ratio;
-            double f = 0.0;
-            if (ratio < prm.iad_blend_hi) {
+            // A particle whose h is at the cap has fewer neighbours than its support should hold,
+            // so its matrix is as unreliable as at a free surface: it takes the kernel gradient.
+            // (Random trials of charges in boxes, 100 per set: with the IAD matrix, a capped,
+            // hot particle at a wall with the Riemann scheme was flung off its mirror image at
+            // 31 km/s in one step, +1.3 % energy, then u < 0.)
+            double f = capped ? 1.0 : 0.0;
+            if (!capped && ratio < prm.iad_blend_hi) {
               const double t =
                   std::max(ratio - prm.iad_blend_lo, 0.0) / (prm.iad_blend_hi - prm.iad_blend_lo);
               f = 1.0 - t * t * (3.0 - 2.0 * t);

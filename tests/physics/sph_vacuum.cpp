@@ -107,5 +107,27 @@ TEST(SphVacuum, OnlyParticlesWithAPartlyEmptySupportAreExposed) {
   EXPECT_EQ(gv->stats().contact_limited_steps, 0);
 }
 
+// Found by random trials (charges thrown at each other in boxes, 100 per set): two charges of
+// 1,820 particles thrown at each other at +-2.3 km/s (and 0.8 km/s across) in a periodic box
+// 25.4 mm wide. Their fronts, cooled to a sound speed of 200 m/s and flying at 7.1 km/s, met at
+// 14 km/s; the Courant step within each front had grown to 34 ns, and one step carried them deep
+// into each other: +16 % energy, +26 % by 3 us. The kernel-weighted centre of the fronts'
+// neighbours' mass lay 0.09 h off, below the exposure threshold of 0.1 h then, so the step's
+// contact terms never looked at them; at 0.05 h they do. Measured: 1.8e-3 (0.26 before).
+TEST(SphVacuum, CloudsMeetingAtHypersonicSpeedKeepTheirEnergy) {
+  cases::Problem pb = test::thrown_charges(1820, 6.6e-3, 2300.0, -800.0, 0.4e-3, 12.7e-3,
+                                           BoundaryKind::periodic, SchemeParams{});
+  auto g = cases::make_solver(pb);
+  const test::EnergyWatch w = test::run_watching_energy(*g, 3.0e-6, 10);
+  ASSERT_TRUE(w.health.empty()) << w.health;
+  std::printf(
+      "clouds meeting at 14 km/s: %lld steps to 3 us, largest |dE/E| %.2e, steps set by "
+      "the contact terms %lld\n",
+      static_cast<long long>(g->stats().steps), w.worst,
+      static_cast<long long>(g->stats().contact_limited_steps));
+  EXPECT_LT(w.worst, 5e-3);
+  EXPECT_GT(g->stats().contact_limited_steps, 0);
+}
+
 }  // namespace
 }  // namespace rb::sph

@@ -161,5 +161,29 @@ TEST(SphWall, ChargeInABoxOfWallsKeepsItsEnergy) {
   EXPECT_LE(reach, half);
 }
 
+// Found by random trials (charges thrown at each other in boxes, 100 per set): two charges of
+// 2,861 particles thrown at each other at +-1.5 km/s (and 1.6 km/s across) in a box of walls
+// 16.2 mm wide, the Riemann scheme. Gas thinned to 1/1000 of its first density, hot (u up to 40
+// times the first) and with its h at the cap, reached the walls; with the IAD matrix of its few
+// neighbours one such particle, 7 um from a wall, was flung off its own mirror image at 31 km/s
+// in one step (+1.3 % energy), and by 1.3 us a particle had u < 0. A particle at the h cap now
+// takes the kernel gradient, as at a free surface. Measured: 3.8e-3 (0.22 before, then u < 0).
+TEST(SphWall, HotRarefiedGasAtTheWallsKeepsItsEnergyWithTheRiemannScheme) {
+  SchemeParams p;
+  p.dissipation = Dissipation::riemann;
+  cases::Problem pb = test::thrown_charges(2861, 1.109e-3, 1492.0, -1602.0, 0.344e-3, 8.102e-3,
+                                           BoundaryKind::walls, p);
+  auto g = cases::make_solver(pb);
+  const test::EnergyWatch w = test::run_watching_energy(*g, 3.0e-6, 10);
+  ASSERT_TRUE(w.health.empty()) << w.health;
+  std::printf(
+      "hot rarefied gas at the walls (Riemann): %lld steps to 3 us, largest |dE/E| %.2e, "
+      "capped particle-steps %lld\n",
+      static_cast<long long>(g->stats().steps), w.worst,
+      static_cast<long long>(g->stats().h_capped));
+  EXPECT_LT(w.worst, 1e-2);
+  EXPECT_GT(g->stats().h_capped, 0);
+}
+
 }  // namespace
 }  // namespace rb::sph
