@@ -273,8 +273,7 @@ Row run_blasts(int n_along, int threads, const exact::Euler1d& ref) {
   const auto g = run_timed(pb, b.t_end_s, r, &t0);
   const diag::ProfileErrors e = diag::profile_errors(
       pb.store, [&](double x) { return ref.sample(x); }, b.x_lo, b.x_hi, 2.0 / n_along);
-  double peak = 0.0;
-  for (int i = 0; i < ref.cells(); ++i) peak = std::max(peak, ref.state(i).rho);
+  const double peak = ref.density_peak().rho;
   r.l1 = e.l1_rho;
   r.l1_particle = e.l1_u;
   r.extra1 = e.peak_rho / peak;

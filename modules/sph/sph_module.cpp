@@ -609,20 +609,15 @@ void SphModule::summarize(nlohmann::json& out) const {
     const auto e = diag::profile_errors(
         scene_.gas, [&](double x) { return ref.sample(x); }, blasts_.x_lo, blasts_.x_hi,
         2.0 / blasts_.n_along);
-    double peak = 0.0, x_peak = 0.0;
-    for (int i = 0; i < ref.cells(); ++i)
-      if (ref.state(i).rho > peak) {
-        peak = ref.state(i).rho;
-        x_peak = ref.centre_m(i);
-      }
+    const exact::Euler1d::Peak peak = ref.density_peak();
     out["reference_cells"] = ref.cells();
     out["l1_density_kg_per_m3"] = e.l1_rho;
     out["l1_velocity_m_per_s"] = e.l1_u;
     out["l1_pressure_pa"] = e.l1_p;
     out["peak_density_kg_per_m3"] = e.peak_rho;
     out["peak_position_m"] = e.x_peak;
-    out["reference_peak_density_kg_per_m3"] = peak;
-    out["reference_peak_position_m"] = x_peak;
+    out["reference_peak_density_kg_per_m3"] = peak.rho;
+    out["reference_peak_position_m"] = peak.x_m;
     out["min_density_kg_per_m3"] = e.min_rho;
     out["min_specific_energy_j_per_kg"] = e.min_u_internal;
   } else if (setup_kind_ == "sedov" && tt > 0) {

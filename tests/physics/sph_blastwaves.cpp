@@ -103,11 +103,9 @@ BlastRun run_blasts(int n_along, const SchemeParams& p, const exact::Euler1d& re
   r.mass_change = rel(t0.mass_kg, t1.mass_kg);
   r.err = diag::profile_errors(
       pb.store, [&](double x) { return ref.sample(x); }, b.x_lo, b.x_hi, 2.0 / n_along);
-  for (int i = 0; i < ref.cells(); ++i)
-    if (ref.state(i).rho > r.ref_peak_rho) {
-      r.ref_peak_rho = ref.state(i).rho;
-      r.ref_x_peak = ref.centre_m(i);
-    }
+  const exact::Euler1d::Peak peak = ref.density_peak();
+  r.ref_peak_rho = peak.rho;
+  r.ref_x_peak = peak.x_m;
   std::printf(
       "blast waves, %d along the tube: L1(rho) = %.4f (u %.4f, p %.3f), densest slab "
       "%.3f at x = %.4f (reference %.3f at %.4f), min rho %.4f, min u %.3e, |dE/E| = "
@@ -118,10 +116,11 @@ BlastRun run_blasts(int n_along, const SchemeParams& p, const exact::Euler1d& re
 }
 
 // Both shock capturings at 200 and 400 particles along the tube, L1 of the density over the
-// tube. Measured (default / Riemann): 0.120 / 0.106 at 200, 0.069 / 0.068 at 400 (about 0.04 /
-// 0.03 at 800, beyond this test), so first order, as a discontinuous profile allows. At 200 the
-// figure moves with the lattice noise: when the rows were rebuilt a step or two earlier (the step's
-// contact terms before their grid wrapped the periodic strip) it was 0.139 / 0.113. Bounds: 0.16
+// tube. Measured (default / Riemann): 0.120 / 0.107 at 200, 0.068 / 0.062 at 400 (about 0.04 /
+// 0.03 at 800, beyond this test), so first order, as a discontinuous profile allows. The figures
+// move with the lattice noise: when the rows were rebuilt a step or two earlier (the step's
+// contact terms before their grid wrapped the periodic strip) they were 0.139 / 0.113 at 200 and
+// 0.069 / 0.068 at 400. Bounds: 0.16
 // / 0.13 at 200, 15 % above the larger at 400, and an order of at least 0.6. The walls keep mass
 // exactly; the energy error is the integrator's at the Courant number 0.3 (1.1e-4 / 2.0e-3 at every
 // resolution; 8e-6 at Courant 0.15 with the default scheme), bounds about 1.5 times that. The

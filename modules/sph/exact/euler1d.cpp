@@ -95,6 +95,13 @@ Primitive Euler1d::sample(double x) const {
   return {a.rho + f * (b.rho - a.rho), a.u + f * (b.u - a.u), a.p + f * (b.p - a.p)};
 }
 
+Euler1d::Peak Euler1d::density_peak() const {
+  Peak pk;
+  for (int i = 0; i < n_; ++i)
+    if (q_[3 * i] > pk.rho) pk = {q_[3 * i], centre_m(i)};
+  return pk;
+}
+
 void Euler1d::totals(double& mass, double& momentum, double& energy) const {
   mass = momentum = energy = 0.0;
   for (int i = 0; i < n_; ++i) {

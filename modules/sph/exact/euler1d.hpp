@@ -42,6 +42,11 @@ class Euler1d {
   Primitive state(int i) const;
   /// State at x by linear interpolation between cell centres (the end cells held constant).
   Primitive sample(double x) const;
+  /// The densest cell: its density and centre.
+  struct Peak {
+    double rho = 0.0, x_m = 0.0;
+  };
+  Peak density_peak() const;
   /// Totals per unit cross-section: mass, momentum, energy (conserved to round-off between
   /// walls).
   void totals(double& mass, double& momentum, double& energy) const;
