@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 #include <stdexcept>
+#include <string>
 
 namespace rb::sph::exact {
 namespace {
@@ -123,6 +124,9 @@ double Euler1d::stable_dt() const {
 void Euler1d::advance_to(double t_s) {
   while (t_ < t_s) {
     double dt = stable_dt();
+    if (!(dt > 0.0 && std::isfinite(dt)))
+      throw std::runtime_error("euler1d: no stable step at t = " + std::to_string(t_) +
+                               " s (a cell lost its positivity)");
     const bool last = t_ + dt >= t_s;
     if (last) dt = t_s - t_;
     step(dt);

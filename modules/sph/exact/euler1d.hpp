@@ -31,7 +31,8 @@ class Euler1d {
   Euler1d(int cells, double x_lo, double x_hi, double gamma,
           const std::function<Primitive(double)>& init, double courant = 0.5);
 
-  /// Steps to t_s (the last step shortened to land on it).
+  /// Steps to t_s (the last step shortened to land on it). Throws std::runtime_error if no
+  /// finite stable step exists (a state that lost its positivity).
   void advance_to(double t_s);
 
   double time_s() const { return t_; }
