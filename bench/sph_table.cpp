@@ -271,12 +271,10 @@ Row run_blasts(int n_along, int threads, const exact::Euler1d& ref) {
   Row r{.name = "blasts", .resolution = n_along, .threads = threads};
   Totals t0;  // after the first density pass, which sets u from the bands' pressures
   const auto g = run_timed(pb, b.t_end_s, r, &t0);
-  const diag::ProfileErrors e = diag::profile_errors(
-      pb.store, [&](double x) { return ref.sample(x); }, b.x_lo, b.x_hi, 2.0 / n_along);
-  const double peak = ref.density_peak().rho;
+  const auto [e, peak] = cases::blast_waves_errors(pb.store, b, ref);
   r.l1 = e.l1_rho;
   r.l1_particle = e.l1_u;
-  r.extra1 = e.peak_rho / peak;
+  r.extra1 = e.peak_rho / peak.rho;
   r.extra2 = e.min_rho;
   r.extra3 = g->totals().energy_j() / t0.energy_j() - 1.0;
   if (!g_profiles.empty() && threads == 2)

@@ -164,6 +164,13 @@ exact::Euler1d blast_waves_reference(const BlastWavesSpec& b, int cells) {
   });
 }
 
+BlastWavesErrors blast_waves_errors(const GasStore& s, const BlastWavesSpec& b,
+                                    const exact::Euler1d& ref) {
+  return {diag::profile_errors(
+              s, [&](double x) { return ref.sample(x); }, b.x_lo, b.x_hi, 2.0 / b.n_along),
+          ref.density_peak()};
+}
+
 Problem sedov(const SedovSpec& s, const SchemeParams& params) {
   Problem pb;
   pb.params = params;

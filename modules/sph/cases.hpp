@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "modules/sph/diagnostics.hpp"
 #include "modules/sph/exact/euler1d.hpp"
 #include "modules/sph/exact/riemann.hpp"
 #include "modules/sph/exact/shear_layer.hpp"
@@ -98,6 +99,15 @@ Problem blast_waves(const BlastWavesSpec& spec, const SchemeParams& params);
 /// t = 0 (advance it to the time wanted). Measured on its own grid at t = 0.038 (L1 of the
 /// density against 8,000 cells): 0.046 / 0.022 / 0.0087 at 1,000 / 2,000 / 4,000 cells.
 exact::Euler1d blast_waves_reference(const BlastWavesSpec& spec, int cells);
+/// The measurement of the blast waves that the tests, the bench and the case reader share: the
+/// gas's errors over the whole tube against `ref` (the reference advanced to the gas's time), the
+/// densest slab over slabs of two spacings across the strip, and the reference's own peak.
+struct BlastWavesErrors {
+  diag::ProfileErrors gas;
+  exact::Euler1d::Peak reference;
+};
+BlastWavesErrors blast_waves_errors(const GasStore& s, const BlastWavesSpec& spec,
+                                    const exact::Euler1d& ref);
 
 enum class Layout { square, hex, glass };
 

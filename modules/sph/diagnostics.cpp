@@ -55,15 +55,8 @@ ProfileErrors profile_errors(const GasStore& s, const Profile1d& ref, double lo,
 TubeErrors tube_errors(const GasStore& s, const exact::RiemannSolution& ex, double t, double x0,
                        double lo, double hi) {
   TubeErrors e;
-  const ProfileErrors pe = profile_errors(
+  static_cast<ProfileErrors&>(e) = profile_errors(
       s, [&](double x) { return ex.sample((x - x0) / t); }, lo, hi);
-  e.l1_rho = pe.l1_rho;
-  e.l1_rho_particle = pe.l1_rho_particle;
-  e.l1_u = pe.l1_u;
-  e.l1_p = pe.l1_p;
-  e.n_window = pe.n_window;
-  e.min_rho = pe.min_rho;
-  e.min_u_internal = pe.min_u_internal;
   // Exact post-shock state and wave positions for the overshoot measure (a right-moving shock
   // when p* > p_R, as for Sod and the strong-shock tube).
   const double xs = x0 + ex.right_front_speed() * t, xc = x0 + ex.u_star() * t;

@@ -33,11 +33,8 @@ struct ProfileErrors {
 ProfileErrors profile_errors(const GasStore& s, const Profile1d& ref, double window_lo,
                              double window_hi, double bin_m = 0.0);
 
-struct TubeErrors {
-  double l1_rho = 0.0;            ///< volume-weighted window average
-  double l1_rho_particle = 0.0;   ///< particle mean in the window
-  double l1_u = 0.0, l1_p = 0.0;  ///< volume-weighted, velocity and pressure
-  std::size_t n_window = 0;
+/// The window's L1 errors and minima (ProfileErrors, without the densest slab) and:
+struct TubeErrors : ProfileErrors {
   /// Post-shock oscillation: the largest relative excess over the exact post-shock value of
   /// rho, v_x, p of the cross-section mean profile between the contact (plus 4 h) and the
   /// shock (plus 4 h); 0 if no shock. The cross-section mean at particle i is the mean over the
@@ -48,7 +45,6 @@ struct TubeErrors {
   /// The same excess for single particles (the slab means' spread: lattice noise, largest in
   /// the gas shocked early, just ahead of the contact).
   double particle_excess_rho = 0.0, particle_excess_u = 0.0, particle_excess_p = 0.0;
-  double min_rho = 0.0, min_u_internal = 0.0;  ///< over all particles
 };
 TubeErrors tube_errors(const GasStore& s, const exact::RiemannSolution& ex, double t, double x0,
                        double window_lo, double window_hi);

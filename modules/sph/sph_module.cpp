@@ -606,10 +606,7 @@ void SphModule::summarize(nlohmann::json& out) const {
     // No exact solution: the fine-grid Godunov run (exact/euler1d.hpp) to the same time.
     exact::Euler1d ref = cases::blast_waves_reference(blasts_, blasts_reference_cells_);
     ref.advance_to(tt);
-    const auto e = diag::profile_errors(
-        scene_.gas, [&](double x) { return ref.sample(x); }, blasts_.x_lo, blasts_.x_hi,
-        2.0 / blasts_.n_along);
-    const exact::Euler1d::Peak peak = ref.density_peak();
+    const auto [e, peak] = cases::blast_waves_errors(scene_.gas, blasts_, ref);
     out["reference_cells"] = ref.cells();
     out["l1_density_kg_per_m3"] = e.l1_rho;
     out["l1_velocity_m_per_s"] = e.l1_u;

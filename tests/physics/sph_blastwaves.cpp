@@ -101,11 +101,10 @@ BlastRun run_blasts(int n_along, const SchemeParams& p, const exact::Euler1d& re
   const Totals t1 = g->totals();
   r.energy_change = rel(t0.energy_j(), t1.energy_j());
   r.mass_change = rel(t0.mass_kg, t1.mass_kg);
-  r.err = diag::profile_errors(
-      pb.store, [&](double x) { return ref.sample(x); }, b.x_lo, b.x_hi, 2.0 / n_along);
-  const exact::Euler1d::Peak peak = ref.density_peak();
-  r.ref_peak_rho = peak.rho;
-  r.ref_x_peak = peak.x_m;
+  const cases::BlastWavesErrors be = cases::blast_waves_errors(pb.store, b, ref);
+  r.err = be.gas;
+  r.ref_peak_rho = be.reference.rho;
+  r.ref_x_peak = be.reference.x_m;
   std::printf(
       "blast waves, %d along the tube: L1(rho) = %.4f (u %.4f, p %.3f), densest slab "
       "%.3f at x = %.4f (reference %.3f at %.4f), min rho %.4f, min u %.3e, |dE/E| = "
