@@ -534,6 +534,7 @@ constexpr double kFar = 1.0e100;
 constexpr double kCoverGrowth = 0.05;
 /// Growth of a neighbour's h during the density pass that the force pass's pairs allow for.
 constexpr double kPairGrowth = 1.05;
+constexpr double kClosingFloor = 0.5;
 
 // The loops take their rows in chunks of GasDynamics::kLanes = 8 neighbours, neighbour k in
 // lane k mod 8. A chunk is one eight-lane vector with AVX-512, else two four-lane vectors (lanes
@@ -1425,10 +1426,16 @@ void GasDynamics::riemann_force_pass() {
               simd::max(splat(A.cool_allow) + b_allow_a, splat(std::numeric_limits<double>::min()));
           S.du[part] += simd::select(lo <= hi, simd::min(simd::max(share, lo), hi),
                                      q_all * (splat(A.cool_allow) / both));
-          // The step's signal velocity: the fastest wave of the pair's Riemann fan relative to
-          // a (Davis's speeds SL, SR against a's normal velocity ua), over a's own support.
-          S.vs[part] =
-              simd::max(S.vs[part], own_support(r2, A.inv_h) * simd::max(SR - ua, ua - SL));
+          // The step's signal velocity, over a's own support: the fastest wave of the pair's
+          // Riemann fan relative to a (Davis's speeds SL, SR against a's normal velocity ua),
+          // and for a closing pair its closing speed times h_a / r, so that the step C h_a /
+          // v_sig lets no pair close by more than C of its separation. The fan alone bounds
+          // the waves, not the particles: four hot, isolated particles colliding head-on at
+          // 23 km/s at r = 0.47 h_a closed 58 % of that in one step and gained 1.2 % of the
+          // energy in three steps (bench_sph --trials, boxes, seed 2, trial 80).
+          const V closing = simd::max(ua - ub, V{}) / simd::max(r * A.inv_h, splat(kClosingFloor));
+          S.vs[part] = simd::max(S.vs[part], own_support(r2, A.inv_h) *
+                                                 simd::max(simd::max(SR - ua, ua - SL), closing));
         };
         auto finish = [&](std::size_t i, const Sums& S) {
           store_pair_sums(s_, vsig_, i, fp[i].m, fp[i].cs, S);

@@ -12,6 +12,7 @@
 #include "modules/sph/cases.hpp"
 #include "modules/sph/diagnostics.hpp"
 #include "modules/sph/exact/sedov.hpp"
+#include "support/sph_energy.hpp"
 #include "support/sph_tube.hpp"
 
 namespace rb::sph {
@@ -150,6 +151,29 @@ TEST(SphRiemann, PetnChargeExpandsIntoVacuum) {
   EXPECT_EQ(t1.mass_kg, t0.mass_kg);
   EXPECT_LT(std::abs(t1.energy_j() / t0.energy_j() - 1.0), 1.5e-3);
   EXPECT_LT(std::hypot(t1.momentum_x, t1.momentum_y), 1e-9);
+}
+
+// Found by random trials (charges thrown at each other in boxes, 100 per set): two charges of
+// 1,954 particles thrown at each other at +-0.31 km/s (and 1.4 km/s across) in a periodic box
+// 16.8 mm wide. Four hot, isolated particles (u 10-24 times the charge's), two from each
+// charge, collided head-on at 23 km/s inside each other's supports; the step from the Riemann
+// fan's wave speeds alone let a pair at r = 0.47 h close 58 % of r in one step, and three
+// such steps gained 1.2 % of the energy. The pair's closing speed now enters the step's signal
+// velocity (riemann_force_pass in modules/sph/solver.cpp).
+TEST(SphRiemann, HotParticlesCollidingHeadOnKeepTheirEnergy) {
+  SchemeParams p;
+  p.dissipation = Dissipation::riemann;
+  cases::Problem pb = test::thrown_charges(1954, 1.3715e-3, 312.47, -1414.38, -0.45818e-3,
+                                           8.4196e-3, BoundaryKind::periodic, p);
+  auto g = cases::make_solver(pb);
+  const test::EnergyWatch w = test::run_watching_energy(*g, 3.0e-6, 10);
+  ASSERT_TRUE(w.health.empty()) << w.health;
+  std::printf(
+      "hot particles colliding head-on (Riemann): %lld steps to 3 us, largest |dE/E| %.2e\n",
+      static_cast<long long>(g->stats().steps), w.worst);
+  // The trials' bound. Measured 6.5e-3 (1.19e-2 with the fan's speeds alone): the rest is
+  // gained as the four, packed to 0.2 h, fly apart at 14 km/s.
+  EXPECT_LT(w.worst, 1e-2);
 }
 
 }  // namespace
