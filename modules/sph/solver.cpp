@@ -534,6 +534,9 @@ constexpr double kFar = 1.0e100;
 constexpr double kCoverGrowth = 0.05;
 /// Growth of a neighbour's h during the density pass that the force pass's pairs allow for.
 constexpr double kPairGrowth = 1.05;
+/// The Riemann step's closing term takes a closing pair's speed times h_a / max(r, this h_a):
+/// below it, twice the closing speed (beta = 2 of the viscosity scheme), so that particles
+/// passing through each other, whose pair force vanishes at r = 0, do not stop the step.
 constexpr double kClosingFloor = 0.5;
 
 // The loops take their rows in chunks of GasDynamics::kLanes = 8 neighbours, neighbour k in
@@ -1428,11 +1431,12 @@ void GasDynamics::riemann_force_pass() {
                                      q_all * (splat(A.cool_allow) / both));
           // The step's signal velocity, over a's own support: the fastest wave of the pair's
           // Riemann fan relative to a (Davis's speeds SL, SR against a's normal velocity ua),
-          // and for a closing pair its closing speed times h_a / r, so that the step C h_a /
-          // v_sig lets no pair close by more than C of its separation. The fan alone bounds
-          // the waves, not the particles: four hot, isolated particles colliding head-on at
-          // 23 km/s at r = 0.47 h_a closed 58 % of that in one step and gained 1.2 % of the
-          // energy in three steps (bench_sph --trials, boxes, seed 2, trial 80).
+          // and for a closing pair its closing speed times h_a / max(r, kClosingFloor h_a), so
+          // that the step C h_a / v_sig lets no pair close by more than C of its separation
+          // (or of kClosingFloor h_a, if closer). The fan alone bounds the waves, not the
+          // particles: four hot, isolated particles colliding head-on at 23 km/s, a pair at r =
+          // 0.47 h_a closed 58 % of r in one step, and three such steps gained 1.2 % of the
+          // energy (bench_sph --trials, boxes, seed 2, trial 80).
           const V closing = simd::max(ua - ub, V{}) / simd::max(r * A.inv_h, splat(kClosingFloor));
           S.vs[part] = simd::max(S.vs[part], own_support(r2, A.inv_h) *
                                                  simd::max(simd::max(SR - ua, ua - SL), closing));
