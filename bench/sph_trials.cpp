@@ -1,8 +1,10 @@
 // Random trials of the gas on hard set-ups (bench_sph --trials [--kind tubes|boxes] [--count N]
-// [--first K] [--seed S] [--t-end-factor F] [--courant C]): each trial draws its set-up from a
-// seeded generator, runs it and reports its largest relative energy change at ten legs' ends and
-// its health; the run exits with status 1 if any trial fails (an unhealthy state, or |dE/E| above
-// 1e-2). Trial k of seed S is always the same set-up, on any machine and thread count.
+// [--first K] [--seed S] [--t-end-factor F] [--courant C] [--check-threads]): each trial draws
+// its set-up from a seeded generator, runs it and reports its largest relative energy change at
+// ten legs' ends and its health; the run exits with status 1 if any trial fails (an unhealthy
+// state, a step so short that a leg does not reach its end in 400,000 steps, or |dE/E| above
+// 1e-2; with --check-threads also a final state whose bits differ from the same trial run on
+// one thread). Trial k of seed S is always the same set-up, on any machine and thread count.
 //   tubes: shock tubes (cases::shock_tube, 120 along the tube) with densities drawn over 1e-3..1e3
 //          (ratio at most 300), pressures over 1e-4..1e4, velocities up to 5 sound speeds either
 //          way, gamma 1.4, 5/3 or 3, a sharp or a smoothed pressure step, either shock
@@ -12,6 +14,8 @@
 //          with their edges 1-9 mm apart), thrown at up to 3 km/s (two: at each other), in
 //          vacuum, a box of walls or a periodic box, either shock capturing, cubic spline or
 //          Wendland C2, to 3 us.
+#include <tbb/global_control.h>
+
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -20,12 +24,14 @@
 #include <string>
 
 #include "modules/sph/cases.hpp"
+#include "modules/sph/diagnostics.hpp"
 
 namespace {
 
 using namespace rb::sph;
 
-double g_courant = 0.0;  // --courant: the scheme's Courant number, if given
+double g_courant = 0.0;        // --courant: the scheme's Courant number, if given
+bool g_check_threads = false;  // --check-threads: rerun each trial on one thread, compare bits
 
 SchemeParams trial_scheme() {
   SchemeParams p;
@@ -40,18 +46,46 @@ struct Trial {
   double worst = 0.0;  ///< largest |E / E0 - 1| at the legs' ends
 };
 
+// Runs the problem in ten legs to t_end; the largest |dE/E| at the legs' ends into `worst`.
+// Returns the health: empty, the solver's message, or that a leg stalled.
+std::string legs(cases::Problem& pb, double t_end, double& worst, long long& steps) {
+  auto g = cases::make_solver(pb);
+  const double e0 = g->totals().energy_j();
+  std::string health;
+  for (int leg = 1; leg <= 10 && health.empty(); ++leg) {
+    const double t_leg = t_end * leg / 10;
+    health = cases::run_to(*g, t_leg, 400000).error;
+    worst = std::max(worst, std::abs(g->totals().energy_j() / e0 - 1.0));
+    if (health.empty() && g->time_s() < t_leg) {
+      char msg[160];
+      std::snprintf(msg, sizeof msg,
+                    "stalled: 400,000 steps left the leg at %.4g of %.4g s (step %.3g s)",
+                    g->time_s(), t_leg, g->critical_dt_s());
+      health = msg;
+    }
+  }
+  steps = g->stats().steps;
+  return health;
+}
+
 Trial run_legs(cases::Problem& pb, double t_end, std::string what) {
   Trial t;
   t.what = std::move(what);
   t.particles = pb.store.count;
   try {
-    auto g = cases::make_solver(pb);
-    const double e0 = g->totals().energy_j();
-    for (int leg = 1; leg <= 10 && t.health.empty(); ++leg) {
-      t.health = cases::run_to(*g, t_end * leg / 10, 400000).error;
-      t.worst = std::max(t.worst, std::abs(g->totals().energy_j() / e0 - 1.0));
+    cases::Problem one_thread;
+    if (g_check_threads) one_thread = pb;
+    t.health = legs(pb, t_end, t.worst, t.steps);
+    if (g_check_threads && t.health.empty()) {
+      tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
+      double worst1 = 0.0;
+      long long steps1 = 0;
+      const std::string health1 = legs(one_thread, t_end, worst1, steps1);
+      if (!health1.empty())
+        t.health = "on one thread: " + health1;
+      else if (rb::sph::diag::state_hash(one_thread.store) != rb::sph::diag::state_hash(pb.store))
+        t.health = "the final state's bits differ between one thread and the default";
     }
-    t.steps = g->stats().steps;
   } catch (const std::exception& e) {
     t.health = e.what();
   }
@@ -133,14 +167,42 @@ int sph_trials_main(int argc, char** argv) {
   unsigned long long seed = 1;
   double t_factor = 0.25;
   for (int k = 1; k < argc; ++k) {
-    if (std::strcmp(argv[k], "--kind") == 0 && k + 1 < argc) kind = argv[++k];
-    if (std::strcmp(argv[k], "--count") == 0 && k + 1 < argc) count = std::atoi(argv[++k]);
-    if (std::strcmp(argv[k], "--first") == 0 && k + 1 < argc) first = std::atoi(argv[++k]);
-    if (std::strcmp(argv[k], "--courant") == 0 && k + 1 < argc) g_courant = std::atof(argv[++k]);
-    if (std::strcmp(argv[k], "--seed") == 0 && k + 1 < argc)
+    auto is = [&](const char* flag, bool takes_value) {
+      if (std::strcmp(argv[k], flag) != 0) return false;
+      if (takes_value && k + 1 >= argc) {
+        std::fprintf(stderr, "bench_sph: %s needs a value\n", flag);
+        std::exit(2);
+      }
+      return true;
+    };
+    if (is("--trials", false)) continue;
+    if (is("--kind", true))
+      kind = argv[++k];
+    else if (is("--count", true))
+      count = std::atoi(argv[++k]);
+    else if (is("--first", true))
+      first = std::atoi(argv[++k]);
+    else if (is("--courant", true))
+      g_courant = std::atof(argv[++k]);
+    else if (is("--seed", true))
       seed = std::strtoull(argv[++k], nullptr, 10);
-    if (std::strcmp(argv[k], "--t-end-factor") == 0 && k + 1 < argc)
+    else if (is("--t-end-factor", true))
       t_factor = std::atof(argv[++k]);
+    else if (is("--check-threads", false))
+      g_check_threads = true;
+    else {
+      std::fprintf(stderr,
+                   "bench_sph --trials: unknown argument %s (takes --kind tubes|boxes, --count N, "
+                   "--first K, --seed S, --t-end-factor F, --courant C, --check-threads)\n",
+                   argv[k]);
+      return 2;
+    }
+  }
+  if (count < 1 || first < 0 || !(t_factor > 0.0) || g_courant < 0.0 || g_courant > 1.0) {
+    std::fprintf(stderr,
+                 "bench_sph --trials: --count must be at least 1, --first at least 0, "
+                 "--t-end-factor above 0 and --courant in (0, 1]\n");
+    return 2;
   }
   if (kind != "tubes" && kind != "boxes") {
     std::fprintf(stderr, "bench_sph: --kind must be tubes or boxes, got %s\n", kind.c_str());
