@@ -13,7 +13,7 @@
 //   boxes: one or two of the paper's charges (1,000-3,000 particles each, rings or glass; two
 //          with their edges 1-9 mm apart), thrown at up to 3 km/s (two: at each other), in
 //          vacuum, a box of walls or a periodic box, either shock capturing, cubic spline or
-//          Wendland C2, to 3 us.
+//          Wendland C2, to F x 12 us (3 us at the default F = 0.25).
 #include <tbb/global_control.h>
 
 #include <cmath>
@@ -120,7 +120,7 @@ Trial tube_trial(std::mt19937_64& rng, double t_factor) {
   return run_legs(pb, t_end, what);
 }
 
-Trial box_trial(std::mt19937_64& rng) {
+Trial box_trial(std::mt19937_64& rng, double t_factor) {
   std::uniform_real_distribution<double> u(0.0, 1.0);
   SchemeParams p = trial_scheme();
   const bool riemann = u(rng) < 0.5;
@@ -156,7 +156,7 @@ Trial box_trial(std::mt19937_64& rng) {
                 riemann ? "riemann" : "viscosity", wendland ? "wendland_c2" : "cubic_spline",
                 c.layout == cases::Layout::hex ? "rings" : "glass", two ? "2 x " : "", c.n, vx, vy,
                 kinds[kind], kind ? 2e3 * half : 0.0);
-  return run_legs(pb, 3e-6, what);
+  return run_legs(pb, 12e-6 * t_factor, what);
 }
 
 }  // namespace
@@ -212,7 +212,7 @@ int sph_trials_main(int argc, char** argv) {
   double worst = 0.0;
   for (int k = first; k < first + count; ++k) {
     std::mt19937_64 rng(seed * 1000003ull + static_cast<unsigned long long>(k));
-    const Trial t = kind == "tubes" ? tube_trial(rng, t_factor) : box_trial(rng);
+    const Trial t = kind == "tubes" ? tube_trial(rng, t_factor) : box_trial(rng, t_factor);
     const bool fail = !t.health.empty() || !(t.worst < 1e-2);
     failed += fail;
     worst = std::max(worst, t.worst);
