@@ -161,6 +161,25 @@ TEST(SphWall, ChargeInABoxOfWallsKeepsItsEnergy) {
   EXPECT_LE(reach, half);
 }
 
+// The same box for 10 us: the gas strikes the walls, rings and settles, 4,900 steps at the
+// Courant number 0.15 that bench/RESULTS.md ("Random trials") suggests for long confined runs.
+// Measured: largest |dE/E| at the legs' ends 1.4e-4, +6.1e-5 at 10 us (at the default 0.3,
+// +2.4e-3 at 10 us in 2,446 steps; at 0.2, +4.1e-4).
+TEST(SphWall, ChargeRingingInABoxForTenMicrosecondsKeepsItsEnergyAtCourant015) {
+  const double half = 2.625e-3;
+  SchemeParams p;
+  p.courant = 0.15;
+  cases::Problem pb = cases::charge_in_vacuum(cases::ChargeSpec{}, p);
+  pb.bounds.x = {BoundaryKind::walls, -half, half};
+  pb.bounds.y = {BoundaryKind::walls, -half, half};
+  auto g = cases::make_solver(pb);
+  const test::EnergyWatch w = test::run_watching_energy(*g, 10.0e-6, 10);
+  ASSERT_TRUE(w.health.empty()) << w.health;
+  std::printf("charge in a box at Courant 0.15: %lld steps to 10 us, largest |dE/E| %.2e\n",
+              static_cast<long long>(g->stats().steps), w.worst);
+  EXPECT_LT(w.worst, 3e-4);
+}
+
 // Found by random trials (charges thrown at each other in boxes, 100 per set): two charges of
 // 2,861 particles thrown at each other at +-1.5 km/s (and 1.6 km/s across) in a box of walls
 // 16.2 mm wide, the Riemann scheme. Gas thinned to 1/1000 of its first density, hot (u up to 40
