@@ -182,9 +182,10 @@ int sph_trials_main(int argc, char** argv) {
       count = std::atoi(argv[++k]);
     else if (is("--first", true))
       first = std::atoi(argv[++k]);
-    else if (is("--courant", true))
+    else if (is("--courant", true)) {
       g_courant = std::atof(argv[++k]);
-    else if (is("--seed", true))
+      if (!(g_courant > 0.0)) g_courant = -1.0;  // refused below, not taken as "not given"
+    } else if (is("--seed", true))
       seed = std::strtoull(argv[++k], nullptr, 10);
     else if (is("--t-end-factor", true))
       t_factor = std::atof(argv[++k]);
