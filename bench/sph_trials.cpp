@@ -152,10 +152,12 @@ Trial box_trial(std::mt19937_64& rng, double t_factor) {
   }
   const char* kinds[] = {"vacuum", "walls", "periodic"};
   char what[256];
-  std::snprintf(what, sizeof what, "%s %s %s, %s%d particles, v (%.0f, %.0f) m/s, %s %.2f mm",
+  std::snprintf(what, sizeof what,
+                "%s %s %s, %s%d particles, gap %.3f mm, v (%.0f, %.0f) m/s, shift %+.3f mm, "
+                "%s %.2f mm",
                 riemann ? "riemann" : "viscosity", wendland ? "wendland_c2" : "cubic_spline",
-                c.layout == cases::Layout::hex ? "rings" : "glass", two ? "2 x " : "", c.n, vx, vy,
-                kinds[kind], kind ? 2e3 * half : 0.0);
+                c.layout == cases::Layout::hex ? "rings" : "glass", two ? "2 x " : "", c.n,
+                1e3 * gap, vx, vy, 1e3 * shift, kinds[kind], kind ? 2e3 * half : 0.0);
   return run_legs(pb, 12e-6 * t_factor, what);
 }
 

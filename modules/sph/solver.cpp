@@ -15,6 +15,44 @@ namespace rb::sph {
 namespace {
 
 constexpr double kOmegaFloor = 0.2;
+
+/// The h cap, made smooth. Below kSoftCapStart h_max, h solves rho_sum(h) = m eta^2 / h^2 as
+/// everywhere; above, the target density is multiplied by phi(y) = (1 - t^3)^2, y = h / h_max,
+/// t = (y - kSoftCapStart) / (1 - kSoftCapStart), which falls smoothly (phi, phi' and phi''
+/// continuous) from 1 to 0 at h_max. So every density has an h below h_max (a lone particle,
+/// rho = its own m W(0), sits at t = 0.76, h = 0.95 h_max, with the cubic spline), and h(rho)
+/// is smooth: Omega = 1 + share h (d rho_sum / dh) / (2 rho), where share = 2 / slope, slope =
+/// -d ln(rho_target) / d ln h = 2 - y phi' / phi, falls smoothly from 1 to 0. A hard cap (h =
+/// min(h(rho), h_max), Omega = 1 at the cap) switched a particle near the cap between Omega ~ 0.3
+/// and 1 from one step to the next as its Newton iteration ended above or below h_max; its
+/// neighbours' accelerations changed 3-fold each step, and kick-drift-kick turned that into a
+/// steady gain of energy (random trials of charges in boxes, run to 12 us: 1-2 %).
+constexpr double kSoftCapStart = 0.8;
+
+struct SoftCap {
+  double phi = 1.0;           ///< target density factor
+  double slope = 2.0;         ///< -d ln(rho_target) / d ln h
+  double share = 1.0;         ///< 2 / slope: the grad-h term's share in Omega
+  double kernel_share = 0.0;  ///< share of the kernel gradient in place of IAD
+};
+
+inline SoftCap soft_cap(double y) {
+  if (y <= kSoftCapStart) return {};
+  const double t = (y - kSoftCapStart) / (1.0 - kSoftCapStart);
+  const double a = std::max(1.0 - t * t * t, 1e-150);
+  SoftCap c;
+  c.phi = a * a;
+  c.slope = 2.0 + 6.0 * y * t * t / (a * (1.0 - kSoftCapStart));
+  c.share = 2.0 / c.slope;
+  // Near the cap a particle has fewer neighbours than its support should hold, so its IAD
+  // matrix is as unreliable as at a free surface: the gradient turns into the kernel gradient
+  // by t = 1/2 (smoothly, so that the forces stay continuous). (Random trials of charges in
+  // boxes, 100 per set: with the IAD matrix, a hot particle at the cap at a wall with the
+  // Riemann scheme was flung off its mirror image at 31 km/s in one step, +1.3 % energy.)
+  const double k = std::min(2.0 * t, 1.0);
+  c.kernel_share = k * k * (3.0 - 2.0 * k);
+  return c;
+}
 /// A particle is exposed (its support is partly empty: a free surface, gas flying into vacuum)
 /// when the kernel-weighted centre of its neighbours' mass lies more than this many h from it:
 /// about 0 inside uniform gas, 0.25-0.3 h at the charge's edge (cubic spline), 0.10-0.15 h at
@@ -63,7 +101,8 @@ void GasDynamics::initialise() {
     s_.div_v[i] = s_.curl_v[i] = 0.0;
   }
   h_max_ = std::isfinite(params_.h_max_m) ? params_.h_max_m : 20.0 * hmax0;
-  for (std::size_t i = 0; i < s_.count; ++i) s_.h[i] = std::min(s_.h[i], h_max_);
+  for (std::size_t i = 0; i < s_.count; ++i)
+    if (s_.h[i] >= h_max_) s_.h[i] = 0.9 * h_max_;  // h only approaches h_max (soft_cap)
   vx_half_.assign(s_.count, 0.0);
   vy_half_.assign(s_.count, 0.0);
   u_half_.assign(s_.count, 0.0);
@@ -97,7 +136,8 @@ void GasDynamics::predict(double dt_s, bool zero_external) {
       // dh/dt = (h / d) div v for h proportional to rho^(-1/d): a starting guess for Newton,
       // h exp(g) with g = div v dt / 2 to second order (1 + g + g^2/2 > 0 for every g).
       const double g = 0.5 * s_.div_v[i] * dt_s;
-      s_.h[i] = std::min(h_max_, s_.h[i] * (1.0 + g * (1.0 + 0.5 * g)));
+      // (Below h_max, which h only approaches: soft_cap.)
+      s_.h[i] = std::min(0.5 * (s_.h[i] + h_max_), s_.h[i] * (1.0 + g * (1.0 + 0.5 * g)));
       if (zero_external) {
         s_.fx_ext[i] = 0.0;
         s_.fy_ext[i] = 0.0;
@@ -736,7 +776,7 @@ void GasDynamics::density_pass(bool& need_rebuild) {
   const double dt = dt_;
   const SchemeParams& prm = params_;
   // Per-particle outcome, summed after the parallel loop: passes, and bits 0 rebuild needed,
-  // 1 not converged, 2 capped at h_max, 3 Omega floored.
+  // 1 not converged, 2 near the h cap (soft_cap acting), 3 Omega floored.
   std::vector<std::uint32_t>& passes = scratch_passes_;
   std::vector<std::uint8_t>& state = scratch_state_;
   passes.assign(n, 0);
@@ -763,6 +803,7 @@ void GasDynamics::density_pass(bool& need_rebuild) {
   const std::uint32_t* row_offset = rows_.rows().offset.data();
   const double w0 = K::w(0.0);
   const double accept = std::sqrt(tol);
+  const double inv_hmax = 1.0 / h_max_;
   const std::uint32_t dummy = static_cast<std::uint32_t>(nt);
   rb::parallel_for_balanced(
       n,
@@ -846,23 +887,18 @@ void GasDynamics::density_pass(bool& need_rebuild) {
           };
           double h = s_.h[i];
           double rho = 0.0, drho_dh = 0.0;
-          bool capped = false, converged = false;
+          bool converged = false;
           int it = 1;
           density_sums(h, rho, drho_dh);
           for (;;) {
-            if (capped) break;
-            const double rho_h = mi * eta2 / (h * h);
+            const SoftCap cap = soft_cap(h * inv_hmax);
+            const double rho_h = cap.phi * (mi * eta2 / (h * h));
             const double f = rho - rho_h;
-            const double fp = drho_dh + 2.0 * rho_h / h;
+            const double fp = drho_dh + cap.slope * rho_h / h;
             double h_new = fp > 0.0 ? h - f / fp : (f > 0.0 ? 0.8 * h : 1.25 * h);
             h_new = std::clamp(h_new, 0.7 * h, 1.4 * h);
-            if (h_new >= h_max_) {
-              h_new = h_max_;
-              if (h == h_max_) {
-                capped = true;
-                break;
-              }
-            }
+            // Approach the asymptote h_max by at most half the gap per iteration.
+            h_new = std::min(h_new, 0.5 * (h + h_max_));
             const double step = std::abs(h_new - h);
             if (step < tol * h) {
               converged = true;
@@ -874,15 +910,15 @@ void GasDynamics::density_pass(bool& need_rebuild) {
               // gradient sweep below takes rho and Omega at h_new).
               h = h_new;
               converged = true;
-              if (h == h_max_) capped = true;
               break;
             }
             if (it >= max_it) break;  // keep the last swept h: rho stays consistent with it
             h = h_new;
-            if (h == h_max_) capped = true;  // one more sweep at the cap, then stop
             density_sums(h, rho, drho_dh);
             ++it;
           }
+          const SoftCap cap = soft_cap(h * inv_hmax);
+          const bool capped = cap.phi < 1.0;
           passes[i] = static_cast<std::uint32_t>(it + 1);
           if (h > h_cover) cover(h);
           // Gradient sums at the final h: T = sum (-m F / r) d d^T, Dv = sum (-m F / r) v_ij d^T
@@ -942,17 +978,15 @@ void GasDynamics::density_pass(bool& need_rebuild) {
           const double V10 = cf * gs[2], V11 = cf * gs[3];
           const double A00 = cf * gs[4], A01 = cf * gs[5];
           const double A10 = cf * gs[6], A11 = cf * gs[7];
-          double omega = 1.0;
-          if (!capped) {
-            omega = 1.0 + h * drho_dh / (2.0 * rho);
-            if (omega < kOmegaFloor) {
-              omega = kOmegaFloor;
-              state[i] |= 8;
-            }
-          } else {
-            state[i] |= 4;
+          // Omega = 1 - (dh/drho) (d rho_sum/dh) with h(rho) the soft cap's: the grad-h term
+          // scaled by its share s, which falls from 1 to 0 as h nears h_max.
+          double omega = 1.0 + cap.share * (h * drho_dh / (2.0 * rho));
+          if (omega < kOmegaFloor) {
+            omega = kOmegaFloor;
+            state[i] |= 8;
           }
-          if (!converged && !capped) state[i] |= 2;
+          if (capped) state[i] |= 4;
+          if (!converged) state[i] |= 2;
           if (kSupport * h > reach_build_[i]) state[i] |= 1;
           s_.h[i] = h;
           s_.rho[i] = rho;
@@ -1001,16 +1035,12 @@ void GasDynamics::density_pass(bool& need_rebuild) {
             const double lmax = 0.5 * tr + disc;
             const double ratio = lmax > 0.0 ? std::max(0.5 * tr - disc, 0.0) / lmax : 0.0;
             scratch_ratio_[i] = ratio;
-            // A particle whose h is at the cap has fewer neighbours than its support should hold,
-            // so its matrix is as unreliable as at a free surface: it takes the kernel gradient.
-            // (Random trials of charges in boxes, 100 per set: with the IAD matrix, a capped,
-            // hot particle at a wall with the Riemann scheme was flung off its mirror image at
-            // 31 km/s in one step, +1.3 % energy, then u < 0.)
-            double f = capped ? 1.0 : 0.0;
-            if (!capped && ratio < prm.iad_blend_hi) {
+            // Near the cap the gradient blends into the kernel gradient (soft_cap).
+            double f = cap.kernel_share;
+            if (ratio < prm.iad_blend_hi) {
               const double t =
                   std::max(ratio - prm.iad_blend_lo, 0.0) / (prm.iad_blend_hi - prm.iad_blend_lo);
-              f = 1.0 - t * t * (3.0 - 2.0 * t);
+              f = std::max(f, 1.0 - t * t * (3.0 - 2.0 * t));
             }
             blend_[i] = f;
             if (f < 1.0 && dw > 0.0) {

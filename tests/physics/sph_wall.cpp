@@ -185,8 +185,9 @@ TEST(SphWall, ChargeRingingInABoxForTenMicrosecondsKeepsItsEnergyAtCourant015) {
 // 16.2 mm wide, the Riemann scheme. Gas thinned to 1/1000 of its first density, hot (u up to 40
 // times the first) and with its h at the cap, reached the walls; with the IAD matrix of its few
 // neighbours one such particle, 7 um from a wall, was flung off its own mirror image at 31 km/s
-// in one step (+1.3 % energy), and by 1.3 us a particle had u < 0. A particle at the h cap now
-// takes the kernel gradient, as at a free surface. Measured: 3.8e-3 (0.22 before, then u < 0).
+// in one step (+1.3 % energy), and by 1.3 us a particle had u < 0. A particle near the h cap
+// now takes the kernel gradient, as at a free surface. Measured: 3.8e-3 (0.22 before, then
+// u < 0).
 TEST(SphWall, HotRarefiedGasAtTheWallsKeepsItsEnergyWithTheRiemannScheme) {
   SchemeParams p;
   p.dissipation = Dissipation::riemann;
@@ -201,6 +202,31 @@ TEST(SphWall, HotRarefiedGasAtTheWallsKeepsItsEnergyWithTheRiemannScheme) {
       static_cast<long long>(g->stats().steps), w.worst,
       static_cast<long long>(g->stats().h_capped));
   EXPECT_LT(w.worst, 1e-2);
+  EXPECT_GT(g->stats().h_capped, 0);
+}
+
+// Found by random trials run to 12 us (bench_sph --trials --kind boxes --seed 1 --t-end-factor 1,
+// trial 33): two charges of 1,983 particles thrown at each other at 2.2 km/s in a box of walls
+// 24 mm wide, the Riemann scheme. Gas that the walls shock again and again thins out to the h
+// cap, and with a hard cap (h = min(h(rho), h_max), Omega = 1 there) particles near it
+// switched between Omega ~ 0.3 and 1 from one step to the next: their neighbours'
+// accelerations changed 3-fold each step, and kick-drift-kick turned that into a steady gain of
+// energy, 1.25e-2 by 12 us, nearly independent of the Courant number. The cap is now smooth
+// (soft_cap in solver.cpp). Measured: 4.6e-3.
+TEST(SphWall, ChargesThrownIntoABoxOfWallsKeepTheirEnergyForTwelveMicroseconds) {
+  SchemeParams p;
+  p.dissipation = Dissipation::riemann;
+  cases::Problem pb = test::thrown_charges(1983, 3.982e-3, 2179.0, -88.0, -0.382e-3, 11.985e-3,
+                                           BoundaryKind::walls, p);
+  auto g = cases::make_solver(pb);
+  const test::EnergyWatch w = test::run_watching_energy(*g, 12.0e-6, 12);
+  ASSERT_TRUE(w.health.empty()) << w.health;
+  std::printf(
+      "charges thrown into a box of walls (Riemann): %lld steps to 12 us, largest |dE/E| %.2e, "
+      "particle-steps near the h cap %lld\n",
+      static_cast<long long>(g->stats().steps), w.worst,
+      static_cast<long long>(g->stats().h_capped));
+  EXPECT_LT(w.worst, 8e-3);
   EXPECT_GT(g->stats().h_capped, 0);
 }
 

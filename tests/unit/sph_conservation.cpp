@@ -5,6 +5,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
+#include <numbers>
 #include <utility>
 
 #include "modules/sph/eos.hpp"
@@ -200,6 +202,55 @@ TEST(SphConservation, SmoothingLengthConsistentWithDensity) {
   const double h = s.h[i], eps = 1e-7 * h;
   const double omega = 1.0 + h / (2.0 * s.rho[i]) * (rho_at(h + eps) - rho_at(h - eps)) / (2 * eps);
   EXPECT_NEAR(s.omega[i], omega, 1e-6);
+}
+
+// The h cap is smooth (soft_cap in solver.cpp): a particle with six neighbours on a ring that
+// is widened step by step, from inside its support into vacuum, keeps h below h_max, and its
+// h and Omega change continuously. (With a hard cap, h = min(h(rho), h_max) and Omega = 1 at the
+// cap, Omega jumped from 0.75 to 1 in one step of 1 % of the ring's radius; near the cap,
+// particles chattered between the two from one time step to the next.)
+TEST(SphSmoothingLength, CapIsSmooth) {
+  SchemeParams p;
+  const double m = 1.0, h0 = 1.0, h_max = 3.0;
+  p.h_max_m = h_max;
+  double h_last = 0.0, omega_last = 0.0, worst_jump = 0.0, omega_far = 0.0;
+  int below_start = 0;
+  for (int k = 0; k <= 300; ++k) {
+    const double ring = 0.8 * std::pow(1.01, k);  // 0.8 ... 15.8 h0
+    GasStore s;
+    add_particle(s, 0, 0, 0, 0, m, h_last > 0.0 ? h_last : h0, 1.0, 0);
+    for (int j = 0; j < 6; ++j) {
+      const double a = j * std::numbers::pi / 3.0;
+      add_particle(s, ring * std::cos(a), ring * std::sin(a), 0, 0, m, h0, 1.0, 0);
+    }
+    GasDynamics g(s, {IdealGas{1.4}}, p, Boundaries{});
+    g.initialise();
+    const double h = s.h[0], omega = s.omega[0];
+    ASSERT_LT(h, h_max) << "ring " << ring;
+    ASSERT_TRUE(std::isfinite(omega) && omega > 0.0) << "ring " << ring;
+    if (h < 0.8 * h_max) {
+      ++below_start;  // the usual law below the cap's start
+      EXPECT_NEAR(h, p.eta * std::sqrt(m / s.rho[0]), 2e-4 * h) << "ring " << ring;
+    }
+    if (k > 0) {
+      EXPECT_GE(h, h_last * (1.0 - 1e-6)) << "ring " << ring;
+      worst_jump = std::max(worst_jump, std::abs(omega - omega_last));
+    }
+    h_last = h;
+    omega_last = omega;
+    omega_far = omega;
+  }
+  std::printf(
+      "ring widened into vacuum: largest change of Omega per 1 %% of radius %.3f, "
+      "Omega alone %.3f, h alone %.4f h_max\n",
+      worst_jump, omega_far, h_last / h_max);
+  EXPECT_GT(below_start, 50);
+  EXPECT_LT(worst_jump, 0.05);
+  // Alone (the ring beyond 2 h_max), rho = m W(0) = m sigma / h^2 and phi = sigma / eta^2 =
+  // 0.316 with the cubic spline: t = 0.759, h = 0.952 h_max, where the grad-h term keeps a
+  // share s = 0.064 of its -1: Omega = 0.936.
+  EXPECT_NEAR(h_last / h_max, 0.952, 0.001);
+  EXPECT_NEAR(omega_far, 0.936, 0.001);
 }
 
 // A linear pressure field P = P0 + g x on a hex lattice at rest, strained along x by a factor
