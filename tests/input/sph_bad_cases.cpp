@@ -77,6 +77,22 @@ INSTANTIATE_TEST_SUITE_P(
                 "configs/sph-petn-vacuum.json",
                 {"modules.sph.scheme={\"dissipation\": \"riemann\", \"riemann_cooling_cap\": 0}"},
                 "modules.sph.scheme.riemann_cooling_cap"},
+        // The h cap acts smoothly from 0.8 h_max (solver.cpp, soft_cap): a cap below 1.25 times
+        // the set-up's own h would change the scheme inside the gas (the small Sod tube's
+        // largest h is 0.0119 m).
+        BadCase{"h_cap_below_the_gas",
+                "configs/sph-sod-small.json",
+                {"modules.sph.scheme={\"h_max_m\": 0.003}"},
+                "modules.sph.scheme.h_max_m: is 0.003 m, below 1.25 times"},
+        BadCase{"h_cap_factor_too_small",
+                "configs/sph-petn-vacuum.json",
+                {"modules.sph.setup.h_max_factor=1.1"},
+                "modules.sph.setup.h_max_factor"},
+        // The disc caps h by its own factor: a scheme cap would be overridden, so it is refused.
+        BadCase{"h_cap_with_disc",
+                "configs/sph-petn-vacuum.json",
+                {"modules.sph.scheme={\"h_max_m\": 0.01}"},
+                "modules.sph.scheme.h_max_m: the disc set-up caps h"},
         BadCase{"negative_radius",
                 "configs/sph-petn-vacuum.json",
                 {"modules.sph.setup.radius_m=-1"},
