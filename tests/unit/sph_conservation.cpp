@@ -213,7 +213,7 @@ TEST(SphSmoothingLength, CapIsSmooth) {
   SchemeParams p;
   const double m = 1.0, h0 = 1.0, h_max = 3.0;
   p.h_max_m = h_max;
-  double h_last = 0.0, omega_last = 0.0, worst_jump = 0.0, omega_far = 0.0;
+  double h_last = 0.0, omega_last = 0.0, worst_jump = 0.0;
   int below_start = 0;
   for (int k = 0; k <= 300; ++k) {
     const double ring = 0.8 * std::pow(1.01, k);  // 0.8 ... 15.8 h0
@@ -238,19 +238,18 @@ TEST(SphSmoothingLength, CapIsSmooth) {
     }
     h_last = h;
     omega_last = omega;
-    omega_far = omega;
   }
   std::printf(
       "ring widened into vacuum: largest change of Omega per 1 %% of radius %.3f, "
       "Omega alone %.3f, h alone %.4f h_max\n",
-      worst_jump, omega_far, h_last / h_max);
+      worst_jump, omega_last, h_last / h_max);
   EXPECT_GT(below_start, 50);
   EXPECT_LT(worst_jump, 0.05);
   // Alone (the ring beyond 2 h_max), rho = m W(0) = m sigma / h^2 and phi = sigma / eta^2 =
   // 0.316 with the cubic spline: t = 0.759, h = 0.952 h_max, where the grad-h term keeps a
   // share s = 0.064 of its -1: Omega = 0.936.
   EXPECT_NEAR(h_last / h_max, 0.952, 0.001);
-  EXPECT_NEAR(omega_far, 0.936, 0.001);
+  EXPECT_NEAR(omega_last, 0.936, 0.001);
 }
 
 // A linear pressure field P = P0 + g x on a hex lattice at rest, strained along x by a factor
