@@ -171,8 +171,8 @@ TEST(SphRiemann, HotParticlesCollidingHeadOnKeepTheirEnergy) {
   std::printf(
       "hot particles colliding head-on (Riemann): %lld steps to 3 us, largest |dE/E| %.2e\n",
       static_cast<long long>(g->stats().steps), w.worst);
-  // The trials' bound. Measured 6.5e-3 (1.19e-2 with the fan's speeds alone): the rest is
-  // gained as the four, packed to 0.2 h, fly apart at 14 km/s.
+  // The trials' bound. Measured 8.3e-3 (6.5e-3 with the hard h cap; 1.19e-2 with the fan's
+  // speeds alone): the rest is gained as the four, packed to 0.2 h, fly apart at 14 km/s.
   EXPECT_LT(w.worst, 1e-2);
 }
 

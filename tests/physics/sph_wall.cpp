@@ -186,8 +186,8 @@ TEST(SphWall, ChargeRingingInABoxForTenMicrosecondsKeepsItsEnergyAtCourant015) {
 // times the first) and with its h at the cap, reached the walls; with the IAD matrix of its few
 // neighbours one such particle, 7 um from a wall, was flung off its own mirror image at 31 km/s
 // in one step (+1.3 % energy), and by 1.3 us a particle had u < 0. A particle near the h cap
-// now takes the kernel gradient, as at a free surface. Measured: 3.8e-3 (0.22 before, then
-// u < 0).
+// now takes the kernel gradient, as at a free surface. Measured: 2.5e-3 with the smooth cap
+// (3.8e-3 with the hard cap; 0.22 before, then u < 0).
 TEST(SphWall, HotRarefiedGasAtTheWallsKeepsItsEnergyWithTheRiemannScheme) {
   SchemeParams p;
   p.dissipation = Dissipation::riemann;
