@@ -89,12 +89,15 @@ std::unique_ptr<GasDynamics> run_timed(cases::Problem& pb, double t_end, Row& r,
   return g;
 }
 
-// The shock capturing, the kernel and the conductivity of every row (--dissipation, --kernel,
-// --conductivity; the default scheme's unless given). Wendland C2 takes the case files' h
-// factor for it, 1.5 (about 29 neighbours against the cubic spline's 18).
+// The shock capturing, the kernel, the conductivity, the pressure gradient and the h factor of
+// every row (--dissipation, --kernel, --conductivity, --gradient, --eta; the default scheme's
+// unless given). Wendland C2 takes the case files' h factor for it, 1.5 (about 29 neighbours
+// against the cubic spline's 18), unless --eta gives another.
 Dissipation g_dissipation = Dissipation::viscosity;
 KernelKind g_kernel = KernelKind::cubic_spline;
 std::optional<double> g_conductivity;
+std::optional<double> g_eta;
+GradientKind g_gradient = GradientKind::iad;
 bool g_switch = true;
 
 SchemeParams scheme() {
@@ -102,7 +105,9 @@ SchemeParams scheme() {
   p.dissipation = g_dissipation;
   p.kernel = g_kernel;
   if (g_kernel == KernelKind::wendland_c2) p.eta = 1.5;
+  if (g_eta) p.eta = *g_eta;
   if (g_conductivity) p.alpha_u = *g_conductivity;
+  p.gradient = g_gradient;
   p.viscosity_switch = g_switch;
   return p;
 }
@@ -322,6 +327,23 @@ int sph_table_main(int argc, char** argv) {
       }
       g_conductivity = v;
     }
+    if (std::strcmp(argv[k], "--eta") == 0 && k + 1 < argc) {
+      char* end = nullptr;
+      const double v = std::strtod(argv[++k], &end);
+      if (*end != '\0' || !(v >= 0.8 && v <= 3.0)) {
+        std::fprintf(stderr,
+                     "bench_sph: --eta (h = eta (m/rho)^(1/2)) must be a number in "
+                     "[0.8, 3], got %s\n",
+                     argv[k]);
+        return 2;
+      }
+      g_eta = v;
+    }
+    if (std::strcmp(argv[k], "--gradient") == 0 && k + 1 < argc) {
+      const auto kernel = pick("--gradient", argv[++k], "iad", "kernel");
+      if (!kernel) return 2;
+      g_gradient = *kernel ? GradientKind::kernel : GradientKind::iad;
+    }
     if (std::strcmp(argv[k], "--switch") == 0 && k + 1 < argc) {
       const auto on = pick("--switch", argv[++k], "off", "on");
       if (!on) return 2;
@@ -333,11 +355,13 @@ int sph_table_main(int argc, char** argv) {
       g_kernel = *wendland ? KernelKind::wendland_c2 : KernelKind::cubic_spline;
     }
   }
-  std::printf("dissipation: %s, kernel: %s, conductivity: %g, viscosity switch: %s\n",
-              g_dissipation == Dissipation::riemann ? "riemann" : "viscosity",
-              g_kernel == KernelKind::wendland_c2 ? "wendland_c2 (h = 1.5 (m/rho)^(1/2))"
-                                                  : "cubic_spline (h = 1.2 (m/rho)^(1/2))",
-              scheme().alpha_u, g_switch ? "on" : "off");
+  std::printf(
+      "dissipation: %s, kernel: %s (h = %g (m/rho)^(1/2)), conductivity: %g, viscosity switch: "
+      "%s, pressure gradient: %s\n",
+      g_dissipation == Dissipation::riemann ? "riemann" : "viscosity",
+      g_kernel == KernelKind::wendland_c2 ? "wendland_c2" : "cubic_spline", scheme().eta,
+      scheme().alpha_u, g_switch ? "on" : "off",
+      g_gradient == GradientKind::kernel ? "kernel" : "iad");
   // The machine's state before and after the rows (see common_cpu_probe.hpp).
   std::printf("cpu probe before (dependent additions per ns): %s\n",
               rb::bench::cpu_probe().c_str());
