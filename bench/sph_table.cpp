@@ -301,6 +301,20 @@ std::optional<bool> pick(const char* option, const char* value, const char* firs
   return std::nullopt;
 }
 
+// A number option's value within [lo, hi]; anything else is reported (naming the range) and
+// gives no value.
+std::optional<double> number(const char* option, const char* value, double lo, double hi) {
+  char* end = nullptr;
+  const double v = std::strtod(value, &end);
+  if (end != value && *end == '\0' && v >= lo && v <= hi) return v;
+  if (hi == HUGE_VAL)
+    std::fprintf(stderr, "bench_sph: %s must be a number >= %g, got %s\n", option, lo, value);
+  else
+    std::fprintf(stderr, "bench_sph: %s must be a number in [%g, %g], got %s\n", option, lo, hi,
+                 value);
+  return std::nullopt;
+}
+
 }  // namespace
 
 int sph_table_main(int argc, char** argv) {
@@ -319,25 +333,13 @@ int sph_table_main(int argc, char** argv) {
       g_dissipation = *riemann ? Dissipation::riemann : Dissipation::viscosity;
     }
     if (std::strcmp(argv[k], "--conductivity") == 0 && k + 1 < argc) {
-      char* end = nullptr;
-      const double v = std::strtod(argv[++k], &end);
-      if (*end != '\0' || !(v >= 0.0)) {
-        std::fprintf(stderr, "bench_sph: --conductivity must be a number >= 0, got %s\n", argv[k]);
-        return 2;
-      }
-      g_conductivity = v;
+      g_conductivity = number("--conductivity", argv[++k], 0.0, HUGE_VAL);
+      if (!g_conductivity) return 2;
     }
     if (std::strcmp(argv[k], "--eta") == 0 && k + 1 < argc) {
-      char* end = nullptr;
-      const double v = std::strtod(argv[++k], &end);
-      if (*end != '\0' || !(v >= 0.8 && v <= 3.0)) {
-        std::fprintf(stderr,
-                     "bench_sph: --eta (h = eta (m/rho)^(1/2)) must be a number in "
-                     "[0.8, 3], got %s\n",
-                     argv[k]);
-        return 2;
-      }
-      g_eta = v;
+      // h = eta (m / rho)^(1/2)
+      g_eta = number("--eta", argv[++k], 0.8, 3.0);
+      if (!g_eta) return 2;
     }
     if (std::strcmp(argv[k], "--gradient") == 0 && k + 1 < argc) {
       const auto kernel = pick("--gradient", argv[++k], "iad", "kernel");
