@@ -16,19 +16,17 @@ namespace {
 
 constexpr double kOmegaFloor = 0.2;
 
-/// The h cap, made smooth. Below kSoftCapStart h_max, h solves rho_sum(h) = m eta^2 / h^2 as
-/// everywhere; above, the target density is multiplied by phi(y) = (1 - t^3)^2, y = h / h_max,
-/// t = (y - kSoftCapStart) / (1 - kSoftCapStart), which falls smoothly (phi, phi' and phi''
-/// continuous) from 1 to 0 at h_max. So every density has an h below h_max (a lone particle,
-/// rho = its own m W(0), sits at t = 0.76, h = 0.95 h_max, with the cubic spline), and h(rho)
-/// is smooth: Omega = 1 + share h (d rho_sum / dh) / (2 rho), where share = 2 / slope, slope =
-/// -d ln(rho_target) / d ln h = 2 - y phi' / phi, falls smoothly from 1 to 0. A hard cap (h =
-/// min(h(rho), h_max), Omega = 1 at the cap) switched a particle near the cap between Omega ~ 0.3
+/// The h cap, made smooth (kSoftCapStart in solver.hpp). Below kSoftCapStart h_max, h solves
+/// rho_sum(h) = m eta^2 / h^2 as everywhere; above, the target density is multiplied by phi(y) = (1
+/// - t^3)^2, y = h / h_max, t = (y - kSoftCapStart) / (1 - kSoftCapStart), which falls smoothly
+/// (phi, phi' and phi'' continuous) from 1 to 0 at h_max. So every density has an h below h_max (a
+/// lone particle, rho = its own m W(0), sits at t = 0.76, h = 0.95 h_max, with the cubic spline),
+/// and h(rho) is smooth: Omega = 1 + share h (d rho_sum / dh) / (2 rho), where share = 2 / slope,
+/// slope = -d ln(rho_target) / d ln h = 2 - y phi' / phi, falls smoothly from 1 to 0. A hard cap (h
+/// = min(h(rho), h_max), Omega = 1 at the cap) switched a particle near the cap between Omega ~ 0.3
 /// and 1 from one step to the next as its Newton iteration ended above or below h_max; its
 /// neighbours' accelerations changed 3-fold each step, and kick-drift-kick turned that into a
 /// steady gain of energy (random trials of charges in boxes, run to 12 us: 1-2 %).
-constexpr double kSoftCapStart = 0.8;
-
 struct SoftCap {
   double phi = 1.0;           ///< target density factor
   double slope = 2.0;         ///< -d ln(rho_target) / d ln h

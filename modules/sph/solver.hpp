@@ -80,6 +80,13 @@ enum class Dissipation {
   riemann,
 };
 
+/// The h cap h_max acts smoothly from this fraction of it (solver.cpp, soft_cap): below it h
+/// follows rho as everywhere, above it h only approaches h_max.
+inline constexpr double kSoftCapStart = 0.8;
+/// The smallest h_max that leaves a set-up's own gas below the cap's reach: 1 / kSoftCapStart
+/// times its largest h (the case reader refuses less).
+inline constexpr double kMinCapOverH = 1.0 / kSoftCapStart;
+
 struct SchemeParams {
   KernelKind kernel = KernelKind::cubic_spline;
   Dissipation dissipation = Dissipation::viscosity;

@@ -319,9 +319,10 @@ SphModule::SphModule(const CaseNode& node, Scene& scene) : scene_(scene) {
     charge_.rho = su.number("density_kg_per_m3", positive());
     charge_.u_j_per_kg = su.number("specific_energy_j_per_kg", positive());
     charge_.layout = read_layout(su, {"rings", "glass"}, "rings");
-    // The h cap acts smoothly from 0.8 h_max (solver.cpp, soft_cap): at least 1.25 h0 keeps the
+    // The h cap acts smoothly from kSoftCapStart h_max: at least kMinCapOverH h0 keeps the
     // charge's own gas below it.
-    charge_.h_max_factor = su.number_or("h_max_factor", charge_.h_max_factor, at_least(1.25));
+    charge_.h_max_factor =
+        su.number_or("h_max_factor", charge_.h_max_factor, at_least(kMinCapOverH));
     if (const auto sc = node.object_opt("scheme"); sc && sc->has("h_max_m"))
       sc->fail("h_max_m",
                "the disc set-up caps h at setup.h_max_factor times its own h; give "
@@ -409,14 +410,15 @@ SphModule::SphModule(const CaseNode& node, Scene& scene) : scene_(scene) {
   if (pb.store.count > 50'000'000) su.fail("kind", "more than 50,000,000 particles");
 
   if (std::isfinite(pb.params.h_max_m)) {
-    // The cap starts to act at 0.8 h_max (solver.cpp, soft_cap): a cap below 1.25 times the
-    // set-up's own h would change the scheme inside the gas, not only where it thins out.
+    // The cap starts to act at kSoftCapStart h_max: a cap below kMinCapOverH times the set-up's
+    // own h would change the scheme inside the gas, not only where it thins out.
     double h0 = 0.0;
     for (std::size_t i = 0; i < pb.store.count; ++i) h0 = std::max(h0, pb.store.h[i]);
-    if (pb.params.h_max_m < 1.25 * h0) {
+    if (pb.params.h_max_m < kMinCapOverH * h0) {
       std::ostringstream m;
-      m << "is " << pb.params.h_max_m << " m, below 1.25 times the set-up's largest h (" << h0
-        << " m); the cap acts from 0.8 h_max, so give at least " << 1.25 * h0
+      m << "is " << pb.params.h_max_m << " m, below " << kMinCapOverH
+        << " times the set-up's largest h (" << h0 << " m); the cap acts from " << kSoftCapStart
+        << " h_max, so give at least " << kMinCapOverH * h0
         << " m (or leave it out: 20 times the largest h)";
       const auto sc = node.object_opt("scheme");
       if (sc && sc->has("h_max_m")) sc->fail("h_max_m", m.str());
