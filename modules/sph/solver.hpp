@@ -140,7 +140,7 @@ struct SolverStats {
   std::int64_t rows_kept_by_cells = 0;  ///< steps whose rows only the local drift bound kept
   std::int64_t density_passes = 0;   ///< neighbour sweeps in the h solve, summed over steps
   std::int64_t h_not_converged = 0;  ///< particles whose Newton iteration hit the limit
-  std::int64_t h_capped = 0;         ///< particle-steps with h above 0.8 h_max (the soft cap)
+  std::int64_t h_capped = 0;         ///< particle-steps with h above kSoftCapStart h_max
   std::int64_t omega_floored = 0;    ///< particle-steps with Omega < 0.2 (floored)
   std::int64_t wall_reflections = 0; ///< particles that crossed a wall and were reflected
   std::int64_t contact_limited_steps = 0;   ///< steps an exposed particle's contact terms set
