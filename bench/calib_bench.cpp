@@ -30,7 +30,7 @@ struct Shared {
   std::int64_t step = 0;
   dem::DemModule& dem() { return dynamic_cast<dem::DemModule&>(*sim.modules().at(0)); }
   void advance() {
-    sim.graph().run({static_cast<double>(step) * sim.time().dt_s, step});
+    sim.advance(step);
     ++step;
   }
 };

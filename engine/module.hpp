@@ -29,11 +29,12 @@ class Module {
   /// Sets the step this module's integration uses (every step, when the run is adaptive).
   virtual void set_dt_s(double dt_s) = 0;
   virtual double dt_s() const = 0;
-  /// True when the module takes any engine step stably by cutting it into shorter steps of its
-  /// own (sub-cycling): its critical_dt_s then does not bound the engine step. When every module
-  /// of a case sub-cycles and time.dt_s is "auto", the run is adaptive: each engine step is the
-  /// smallest current critical_dt_s (Simulation).
-  virtual bool subcycles() const { return false; }
+  /// The time level the module's stability limit bounds. A slow module (the rock, the liner)
+  /// bounds the engine step; a fast one (the gas, the gas-solid contacts) bounds the substeps
+  /// the engine runs its fast tasks in, inside each engine step (ARCHITECTURE.md, Time levels).
+  /// When every module of a case is fast and time.dt_s is "auto", the run is adaptive: each
+  /// engine step is the smallest current critical_dt_s (Simulation).
+  virtual Level level() const { return Level::kSlow; }
 
   /// Adds the module's tasks to the stages of the step.
   virtual void attach(StepGraph& graph) = 0;

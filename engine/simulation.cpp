@@ -74,18 +74,18 @@ Simulation::Simulation(CaseReader& reader, const ModuleRegistry& registry)
 
   CaseNode t = root.object("time");
   time_.end_s = t.number("end_s", positive());
-  // The engine step is bounded by the modules that cannot sub-cycle; a module that can takes
-  // any step in shorter steps of its own.
+  // The engine step (the slow level) is bounded by the slow modules; the fast modules bound
+  // the substeps of the fast level inside it, whatever the engine step.
   constexpr double kInf = std::numeric_limits<double>::infinity();
   time_.critical_dt_s = kInf;
   double bound = kInf;
   std::string limiting;
-  bool all_subcycle = !modules_.empty();
+  bool all_fast = !modules_.empty();
   for (const auto& m : modules_) {
     const double dt = m->critical_dt_s();
     time_.critical_dt_s = std::min(time_.critical_dt_s, dt);
-    if (m->subcycles()) continue;
-    all_subcycle = false;
+    if (m->level() == Level::kFast) continue;
+    all_fast = false;
     if (dt < bound) {
       bound = dt;
       limiting = std::string(m->name());
@@ -94,8 +94,8 @@ Simulation::Simulation(CaseReader& reader, const ModuleRegistry& registry)
   const auto& dt_value = t.raw("dt_s");
   if (dt_value.is_string() && dt_value.get<std::string>() == "auto") {
     time_.dt_auto = true;
-    time_.adaptive = all_subcycle;
-    time_.dt_s = all_subcycle ? time_.critical_dt_s : bound;
+    time_.adaptive = all_fast;
+    time_.dt_s = all_fast ? time_.critical_dt_s : bound;
   } else if (dt_value.is_number() && dt_value.get<double>() > 0) {
     time_.dt_auto = false;
     time_.dt_s = dt_value.get<double>();
@@ -126,6 +126,42 @@ Simulation::Simulation(CaseReader& reader, const ModuleRegistry& registry)
   for (auto& m : modules_) m->set_dt_s(time_.dt_s);
   for (auto& m : modules_) m->attach(graph_);
   graph_.build();
+  has_fast_ = graph_.has_tasks(Level::kFast);
+}
+
+void Simulation::advance(std::int64_t step) {
+  const double t = static_cast<double>(step) * time_.dt_s;
+  if (has_fast_) run_fast_level(t, time_.dt_s, step);
+  graph_.run(Level::kSlow, {t, time_.dt_s, step, 0, true, Level::kSlow, t, time_.dt_s});
+}
+
+void Simulation::run_fast_level(double t_s, double dt_s, std::int64_t step) {
+  // Substeps of the fast modules' own stable step until the rest of the slow step fits in one;
+  // the one before the last is halved when the last would otherwise be a sliver, and the last
+  // lands exactly on the end of the slow step (as the engine's adaptive steps land on end_s).
+  const double end = fast_t_s_ + dt_s;
+  for (int k = 0;; ++k) {
+    const double left = end - fast_t_s_;
+    double crit = std::numeric_limits<double>::infinity();
+    for (const auto& m : modules_)
+      if (m->level() == Level::kFast) crit = std::min(crit, m->critical_dt_s());
+    const bool last = left <= crit * (1.0 + 1e-12);
+    const double d = last ? left : (left < 2.0 * crit ? 0.5 * left : crit);
+    graph_.run(Level::kFast, {fast_t_s_, d, step, k, last, Level::kFast, t_s, dt_s});
+    fast_t_s_ += d;
+    ++substeps_total_;
+    if (last) {
+      substeps_max_ = std::max(substeps_max_, k + 1);
+      return;
+    }
+    if (k + 1 > kMaxSubsteps) {
+      std::ostringstream os;
+      os << "more than " << kMaxSubsteps << " fast substeps in one step of " << dt_s
+         << " s (the fast modules' stable step fell to " << crit << " s at t = " << fast_t_s_
+         << " s)";
+      throw NumericalStop(os.str());
+    }
+  }
 }
 
 Simulation::~Simulation() = default;
@@ -224,6 +260,7 @@ nlohmann::json Simulation::run(const std::filesystem::path& out_dir, int threads
   try {
     for (step = 0; adaptive ? t < time_.end_s : step < steps; ++step) {
       double t_next = static_cast<double>(step + 1) * time_.dt_s;
+      double dt_this = time_.dt_s;
       if (adaptive) {
         const double left = time_.end_s - t;
         double dt = std::numeric_limits<double>::infinity();
@@ -243,9 +280,12 @@ nlohmann::json Simulation::run(const std::filesystem::path& out_dir, int threads
         dt_min = std::min(dt_min, dt);
         dt_max = std::max(dt_max, dt);
         t_next = dt == left ? time_.end_s : t + dt;
+        dt_this = dt;
       }
       state = -1;
-      graph_.run({adaptive ? t : static_cast<double>(step) * time_.dt_s, step});
+      const double t_start = adaptive ? t : static_cast<double>(step) * time_.dt_s;
+      if (has_fast_) run_fast_level(t_start, dt_this, step);
+      graph_.run(Level::kSlow, {t_start, dt_this, step, 0, true, Level::kSlow, t_start, dt_this});
       t = t_next;
       const std::int64_t done = step + 1;
       state = done;
@@ -316,6 +356,10 @@ nlohmann::json Simulation::run(const std::filesystem::path& out_dir, int threads
     summary["dt_max_s"] = dt_max;
   }
   summary["t_end_s"] = t;
+  if (has_fast_) {
+    summary["fast_substeps"] = substeps_total_;
+    summary["max_fast_substeps_per_step"] = substeps_max_;
+  }
   summary["wall_time_s"] = wall;
   summary["threads"] = threads;
   summary["state_hash"] = hex64(state_hash());

@@ -48,6 +48,9 @@ class Simulation {
   const std::vector<std::unique_ptr<Module>>& modules() const { return modules_; }
   const TimeControl& time() const { return time_; }
   StepGraph& graph() { return graph_; }
+  /// Runs engine step number `step` of a fixed-step run (t = step dt_s) without output: the
+  /// fast level's substeps, then the slow level. For tests and benchmarks that look inside.
+  void advance(std::int64_t step);
   std::uint64_t state_hash() const;
   /// Requests a clean stop at the end of the current step (signal handlers use it).
   static void request_stop();
@@ -55,8 +58,18 @@ class Simulation {
   static void install_signal_handlers();
 
  private:
+  /// One slow step's fast substeps (Level::kFast), landing on t_s + dt_s.
+  void run_fast_level(double t_s, double dt_s, std::int64_t step);
+
   Scene scene_;
   std::vector<std::unique_ptr<Module>> modules_;
+  bool has_fast_ = false;
+  /// The fast level's clock: the sum of its substeps (it may differ from the slow clock in the
+  /// last bits; each level's tasks get their own).
+  double fast_t_s_ = 0.0;
+  std::int64_t substeps_total_ = 0;
+  int substeps_max_ = 0;
+  static constexpr int kMaxSubsteps = 100000;
   TimeControl time_;
   OutputControl output_;
   StepGraph graph_;

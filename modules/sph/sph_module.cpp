@@ -445,49 +445,33 @@ SphModule::SphModule(const CaseNode& node, Scene& scene) : scene_(scene) {
 }
 
 void SphModule::attach(StepGraph& g) {
-  g.add(Stage::kPredict, "sph.predict", {"gas.acceleration", "gas.velocity"},
+  // The fast level: one gas step per substep, the substep's length from the engine (the
+  // gas's own stable step, bounded by any other fast module, landing on the engine step).
+  g.add(Level::kFast, Stage::kPredict, "sph.predict", {"gas.acceleration", "gas.velocity"},
         {"gas.position", "gas.velocity", "gas.energy", "gas.external_force"},
-        [this](const StepContext& c) { predict_stage(c.t_s); });
-  g.add(Stage::kGrid, "sph.neighbours", {"gas.position"}, {"gas.neighbours"},
+        [this](const StepContext& c) { predict_substep(c); });
+  g.add(Level::kFast, Stage::kGrid, "sph.neighbours", {"gas.position"}, {"gas.neighbours"},
         [this](const StepContext&) { solver_->update_neighbours(); });
-  g.add(Stage::kForces, "sph.density_and_forces", {"gas.position", "gas.velocity", "gas.energy", "gas.neighbours"},
+  g.add(Level::kFast, Stage::kForces, "sph.density_and_forces",
+        {"gas.position", "gas.velocity", "gas.energy", "gas.neighbours"},
         {"gas.density", "gas.acceleration", "gas.energy_rate"},
         [this](const StepContext&) { solver_->compute_forces(); });
-  g.add(Stage::kIntegrate, "sph.integrate", {"gas.acceleration", "gas.energy_rate", "gas.external_force"},
-        {"gas.velocity", "gas.energy"}, [this](const StepContext&) { integrate_substep(); });
-  g.add(Stage::kDiagnostics, "sph.health", {"gas.density", "gas.energy"}, {},
+  g.add(Level::kFast, Stage::kIntegrate, "sph.integrate",
+        {"gas.acceleration", "gas.energy_rate", "gas.external_force"}, {"gas.velocity", "gas.energy"},
+        [this](const StepContext&) { integrate_substep(); });
+  g.add(Level::kFast, Stage::kDiagnostics, "sph.health", {"gas.density", "gas.energy"}, {},
         [this](const StepContext&) { check_health(); });
 }
 
-void SphModule::predict_stage(double t_s) {
-  (void)t_s;
-  const double end = solver_->time_s() + dt_s_;
-  int k = 0;
-  for (;;) {
-    const double left = end - solver_->time_s();
-    const double crit = solver_->critical_dt_s();
-    if (left <= crit * (1.0 + 1e-12)) break;
-    // Full substep, the coupling forces of the last engine step held.
-    const double d = left < 2.0 * crit ? 0.5 * left : crit;
-    solver_->predict(d, false);
-    solver_->update_neighbours();
-    solver_->compute_forces();
-    last_dt_ = d;
-    integrate_substep();
-    check_health();
-    ++k;
-    if (k > kMaxSubsteps) {
-      std::ostringstream os;
-      os << "sph: more than " << kMaxSubsteps << " substeps in one step of " << dt_s_
-         << " s (the gas's stable step fell to " << crit << " s)";
-      throw NumericalStop(os.str());
-    }
-  }
-  last_dt_ = end - solver_->time_s();
-  solver_->predict(last_dt_, true);
-  substeps_last_ = k + 1;
-  substeps_max_ = std::max(substeps_max_, substeps_last_);
-  substeps_total_ += substeps_last_;
+void SphModule::predict_substep(const StepContext& c) {
+  // The external (coupling) forces are cleared: a coupling task of the substep writes them
+  // anew, after the drift.
+  last_dt_ = c.dt_s;
+  solver_->predict(c.dt_s, true);
+  if (c.substep == 0) substeps_last_ = 0;
+  ++substeps_last_;
+  ++substeps_total_;
+  if (c.last_substep) substeps_max_ = std::max(substeps_max_, substeps_last_);
 }
 
 void SphModule::integrate_substep() {

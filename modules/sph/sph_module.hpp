@@ -1,6 +1,6 @@
 #pragma once
 // The smoothed-particle gas module: the solver of solver.hpp on the scene's gas store. Reads its
-// case block strictly (keys in README.md), sub-cycles inside each engine step with its own
+// case block strictly (keys in README.md), steps on the engine's fast level with its own
 // adaptive stable step, attaches its stages to the step graph and writes particle frames and
 // per-sample totals of mass, momentum and energy into result.h5.
 #include <memory>
@@ -21,8 +21,8 @@ class SphModule final : public Module {
   double critical_dt_s() const override { return solver_->critical_dt_s(); }
   void set_dt_s(double dt_s) override { dt_s_ = dt_s; }
   double dt_s() const override { return dt_s_; }
-  /// The gas takes any engine step in substeps of its own stable step (predict_stage).
-  bool subcycles() const override { return true; }
+  /// The gas steps on the fast level: its stable step bounds the engine's substeps.
+  Level level() const override { return Level::kFast; }
   void attach(StepGraph& graph) override;
   void declare_output(ResultFile& out) override;
   void sample_series(std::vector<double>& row) override;
@@ -39,9 +39,8 @@ class SphModule final : public Module {
   }
   nlohmann::json describe() const override;
 
-  /// Predict stage: full substeps of the gas's own stable step until the rest of the engine
-  /// step fits in one, then that last substep's kick and drift (the later stages finish it).
-  void predict_stage(double t_s);
+  /// Predict stage of a fast substep: half kick, drift, predicted v and u (GasDynamics::predict).
+  void predict_substep(const StepContext& c);
   void check_health() const;
   void integrate_substep();
   GasDynamics& solver() { return *solver_; }
@@ -57,7 +56,6 @@ class SphModule final : public Module {
   int substeps_last_ = 0, substeps_max_ = 0;
   double external_work_j_ = 0.0;
   double last_dt_ = 0.0;
-  static constexpr int kMaxSubsteps = 100000;
   Totals initial_;
   // For verification set-ups: what to compare with at the end.
   std::string setup_kind_;

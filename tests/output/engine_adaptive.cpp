@@ -1,4 +1,4 @@
-// Adaptive engine steps (rb::TimeControl::adaptive), on a test module that sub-cycles and whose
+// Adaptive engine steps (rb::TimeControl::adaptive), on a test module on the fast level whose
 // stable step follows a schedule: the engine takes exactly the module's step each time, lands
 // on the end time, writes series rows at the first step ending at or after each interval, and
 // stops cleanly, with its output and summary written, when the module's step collapses.
@@ -31,13 +31,17 @@ class ClockModule final : public Module {
   double critical_dt_s() const override { return stable_(t_, steps.size()); }
   void set_dt_s(double dt_s) override { dt_ = dt_s; }
   double dt_s() const override { return dt_; }
-  bool subcycles() const override { return subcycles_; }
+  Level level() const override { return subcycles_ ? Level::kFast : Level::kSlow; }
   void attach(StepGraph& g) override {
-    g.add(Stage::kIntegrate, "clock.tick", {}, {"clock.time"}, [this](const StepContext& c) {
-      starts.push_back(c.t_s);
-      steps.push_back(dt_);
-      t_ += dt_;
-    });
+    // The engine steps (the slow step enclosing the substep, for a fast clock: one substep
+    // each, since the clock alone sets the step).
+    g.add(level(), Stage::kIntegrate, "clock.tick", {}, {"clock.time"},
+          [this](const StepContext& c) {
+            EXPECT_EQ(c.slow_dt_s, dt_);
+            starts.push_back(c.slow_t_s);
+            steps.push_back(c.slow_dt_s);
+            t_ += c.slow_dt_s;
+          });
   }
   void declare_output(ResultFile& out) override { out.add_series_column("clock_time_s", "s"); }
   void sample_series(std::vector<double>& row) override { row.push_back(t_); }

@@ -72,7 +72,7 @@ Wave measured_wave(int seed, double level = 0.5) {
   std::vector<double> times;
   const double dt = sim.time().dt_s;
   for (std::int64_t step = 0; step * dt < 18e-6; ++step) {
-    sim.graph().run({step * dt, step});
+    sim.advance(step);
     times.push_back((step + 1) * dt);
     std::vector<double> sum(bins, 0.0);
     std::vector<int> cnt(bins, 0);

@@ -24,7 +24,7 @@ TEST(FemTranslation, DragCylinderTranslatesUnstressed) {
   const double dt = sim.time().dt_s;
   const int steps = static_cast<int>(std::ceil(20e-6 / dt));
   const double ke0 = fem.model().energies().kinetic;
-  for (int k = 0; k < steps; ++k) sim.graph().run({k * dt, k});
+  for (int k = 0; k < steps; ++k) sim.advance(k);
   const auto& m = fem.model();
   double worst_stress = 0.0, worst_offset = 0.0;
   for (std::size_t e = 0; e < m.elements.size(); ++e)

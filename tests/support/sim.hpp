@@ -22,7 +22,7 @@ class Stepper {
   double t() const { return static_cast<double>(step_) * dt(); }
   void step(std::int64_t n = 1) {
     for (std::int64_t k = 0; k < n; ++k) {
-      sim_->graph().run({t(), step_});
+      sim_->advance(step_);
       ++step_;
     }
   }

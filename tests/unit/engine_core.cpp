@@ -193,15 +193,67 @@ TEST(StepGraph, RunsStagesInOrderAndRefusesConflictingWrites) {
   g.add(Stage::kPredict, "a", {}, {"x"}, rec("a"));
   g.add(Stage::kForces, "b", {"x"}, {"f"}, rec("b"));
   g.build();
-  g.run({0.0, 0});
-  g.run({1.0, 1});
+  StepContext c0, c1;
+  c1.t_s = 1.0;
+  c1.step = 1;
+  g.run(c0);
+  g.run(c1);
   EXPECT_EQ(log, (std::vector<std::string>{"a", "b", "c", "a", "b", "c"}));
-  EXPECT_NE(g.dot().find("cluster_2"), std::string::npos);
+  EXPECT_NE(g.dot().find("cluster_0_2"), std::string::npos);
 
   StepGraph bad;
   bad.add(Stage::kForces, "p", {}, {"f"}, [](const StepContext&) {});
   bad.add(Stage::kForces, "q", {}, {"f"}, [](const StepContext&) {});
   EXPECT_THROW(bad.build(), std::logic_error);
+}
+
+TEST(StepGraph, LevelsRunApartAndAccessIsChecked) {
+  // A fast task runs only when its level is run, and the DOT shows both levels.
+  StepGraph g;
+  int fast = 0, slow = 0;
+  g.add(Level::kFast, Stage::kForces, "gas", {"gas.x"}, {"gas.f"}, [&](const StepContext& c) {
+    EXPECT_EQ(c.level, Level::kFast);
+    ++fast;
+  });
+  g.add(Stage::kForces, "rock", {"disks.x"}, {"disks.f"}, [&](const StepContext&) { ++slow; });
+  g.build();
+  StepContext c;
+  g.run(Level::kFast, c);
+  g.run(Level::kFast, c);
+  g.run(Level::kSlow, c);
+  EXPECT_EQ(fast, 2);
+  EXPECT_EQ(slow, 1);
+  EXPECT_TRUE(g.has_tasks(Level::kFast));
+  const std::string dot = g.dot();
+  EXPECT_NE(dot.find("fast level"), std::string::npos);
+  EXPECT_NE(dot.find("slow level"), std::string::npos);
+
+  // A read racing a write in one stage is refused, as are a write and an accumulation of one
+  // field; the same names on different levels or stages are fine.
+  auto nop = [](const StepContext&) {};
+  StepGraph race;
+  race.add(Stage::kForces, "w", {}, {"disks.f"}, nop);
+  race.add(Stage::kForces, "r", {"disks.f"}, {}, nop);
+  EXPECT_THROW(race.build(), std::logic_error);
+  StepGraph mixed;
+  mixed.add(Stage::kCoupling, "w", {}, {"disks.f"}, nop);
+  mixed.add(Level::kSlow, Stage::kCoupling, "a", {}, {}, nop, {"disks.f"});
+  EXPECT_THROW(mixed.build(), std::logic_error);
+  StepGraph apart;
+  apart.add(Level::kFast, Stage::kForces, "w", {}, {"disks.f"}, nop);
+  apart.add(Stage::kForces, "r", {"disks.f"}, {}, nop);
+  EXPECT_NO_THROW(apart.build());
+
+  // Tasks accumulating into one field run one after the other, in attach order, every time.
+  StepGraph acc;
+  std::vector<int> order;
+  for (int k = 0; k < 4; ++k)
+    acc.add(Level::kSlow, Stage::kCoupling, "acc" + std::to_string(k), {}, {},
+            [&order, k](const StepContext&) { order.push_back(k); }, {"disks.f_cpl"});
+  acc.build();
+  for (int rep = 0; rep < 20; ++rep) acc.run(c);
+  ASSERT_EQ(order.size(), 80u);
+  for (std::size_t k = 0; k < order.size(); ++k) EXPECT_EQ(order[k], static_cast<int>(k % 4));
 }
 
 TEST(StepGraph, TaskExceptionsSurfaceAtRun) {
