@@ -11,7 +11,7 @@ namespace rb {
 
 std::string_view stage_name(Stage s) {
   static constexpr std::array<std::string_view, kStageCount> names = {
-      "predict", "grid", "forces", "coupling", "gather", "integrate", "diagnostics", "output"};
+      "predict", "constrain", "grid", "forces", "coupling", "gather", "integrate", "diagnostics", "output"};
   return names[static_cast<int>(s)];
 }
 

@@ -18,6 +18,7 @@ namespace rb {
 
 enum class Stage : int {
   kPredict,      // drift (positions from velocities)
+  kConstrain,    // what acts on the drift just taken: collisions, reflections
   kGrid,         // neighbour structures
   kForces,       // per-pair / per-element forces of each module
   kCoupling,     // forces between modules
@@ -26,7 +27,7 @@ enum class Stage : int {
   kDiagnostics,  // health checks, energies
   kOutput,       // series, frames, logs
 };
-inline constexpr int kStageCount = 8;
+inline constexpr int kStageCount = 9;
 std::string_view stage_name(Stage s);
 
 /// Time levels. The slow level is the engine step (the rock, the liner); the fast level runs

@@ -16,7 +16,16 @@ struct DiskStore {
   std::vector<double> radius_m, mass_kg, inertia_kg_m2;
   std::vector<double> fx, fy, torque;     // total force (N/m) and torque (N) of the step:
                                           // gathered contacts plus external loads
-  std::vector<double> fx_ext, fy_ext;     // external loads (N/m), e.g. borehole pressure, gas
+  std::vector<double> fx_ext, fy_ext;     // external loads of the rock module (N/m), e.g.
+                                          // the borehole pressure pulse
+  // Coupling slot (N/m, N): the force and torque other modules exert on each disk over the
+  // slow step (the gas's impulse over its substeps divided by the step). Written, for every
+  // disk, by the coupling module's slow task each step when a case couples the disks
+  // (Scene::disks_coupled); added in the rock's gather, its work counted over all disks.
+  std::vector<double> fx_cpl, fy_cpl, torque_cpl;
+  // 1 once gas has touched the disk (set by the gas-disk coupling, never cleared): a crack
+  // between two disks of which one had been touched is counted as one the gas took part in.
+  std::vector<std::uint8_t> gas_touched;
   std::vector<std::uint8_t> material;     // index into the module's material table
   std::vector<std::uint8_t> prescribed;   // 1: velocity prescribed, forces do not move it
 
@@ -39,6 +48,10 @@ struct DiskStore {
     v("torque", torque);
     v("fx_ext", fx_ext);
     v("fy_ext", fy_ext);
+    v("fx_cpl", fx_cpl);
+    v("fy_cpl", fy_cpl);
+    v("torque_cpl", torque_cpl);
+    v("gas_touched", gas_touched);
     v("material", material);
     v("prescribed", prescribed);
   }
@@ -176,6 +189,10 @@ struct GasStore {
   std::vector<double> ax, ay;           ///< acceleration, m/s^2
   std::vector<double> du;               ///< du/dt, W/kg
   std::vector<double> fx_ext, fy_ext;   ///< external force from coupling, N/m
+  /// External impulse of the substep from coupling, N s/m: a velocity change applied once,
+  /// after the substep's second half kick (collision-type contact laws, which must act inside
+  /// the substep they are computed in); cleared with fx_ext in the predict stage.
+  std::vector<double> jx_ext, jy_ext;
   std::vector<double> alpha;            ///< artificial viscosity coefficient (switch state)
   std::vector<double> div_v;            ///< velocity divergence, 1/s
   std::vector<double> curl_v;           ///< velocity curl (z component), 1/s
@@ -186,7 +203,7 @@ struct GasStore {
     v("id", id); v("material", material); v("x", x); v("y", y); v("vx", vx); v("vy", vy);
     v("m", m); v("h", h); v("rho", rho); v("u", u); v("p", p); v("cs", cs); v("omega", omega);
     v("ax", ax); v("ay", ay); v("du", du); v("fx_ext", fx_ext); v("fy_ext", fy_ext);
-    v("alpha", alpha); v("div_v", div_v); v("curl_v", curl_v);
+    v("jx_ext", jx_ext); v("jy_ext", jy_ext); v("alpha", alpha); v("div_v", div_v); v("curl_v", curl_v);
   }
   void resize(std::size_t n) {
     visit_fields([n](auto, auto& f) { f.resize(n); });

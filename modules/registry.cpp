@@ -1,5 +1,6 @@
 #include "modules/registry.hpp"
 
+#include "modules/coupling/coupling_module.hpp"
 #include "modules/dem/dem_module.hpp"
 #include "modules/fem/fem_module.hpp"
 #include "modules/sph/sph_module.hpp"
@@ -13,6 +14,9 @@ const ModuleRegistry& module_registry() {
        &fem::make_fem_module},
       {"sph", "smoothed-particle gas dynamics, the detonation gas (Lanari & Fakhimi 2015, 2.2)",
        &sph::make_sph_module},
+      // After the modules whose stores it couples (it checks them when it is built).
+      {"coupling", "forces between modules: gas on disks (Lanari & Fakhimi 2015, 3, Eqs. 7-9)",
+       &coupling::make_coupling_module},
   };
   return registry;
 }

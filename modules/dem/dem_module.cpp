@@ -55,6 +55,9 @@ DemModule::DemModule(const CaseNode& node, Scene& scene)
   skin_m_ = node.number_or("neighbour_skin_m", 0.5 * rmin, positive());
   read_loading(node.object_opt("loading") ? node.object("loading") : node);
   walls_.read(node, materials_[0], disks_);
+  // For modules built after this one: the rock's normal stiffness is the default stiffness of
+  // the gas-disk penalty contact (Lanari & Fakhimi 2015, Sec. 3: Kn = the disks' kn).
+  scene_.published["dem.kn_pa"] = materials_[0].kn_pa;
   if (auto lt = node.object_opt("lab_test"))
     lab_ = std::make_unique<LabTest>(*lt, disks_, shape_, materials_[0], density_kg_per_m3_, walls_);
 
@@ -513,6 +516,12 @@ void DemModule::gather() {
   double* __restrict GX = disks_.fx.data();
   double* __restrict GY = disks_.fy.data();
   double* __restrict GT = disks_.torque.data();
+  // The coupling slot, when a coupling module writes it (added only then: adding zeros could
+  // turn a -0.0 into +0.0 and change the state's bits).
+  const bool coupled = scene_.disks_coupled;
+  const double* __restrict CX = coupled ? disks_.fx_cpl.data() : nullptr;
+  const double* __restrict CY = coupled ? disks_.fy_cpl.data() : nullptr;
+  const double* __restrict CT = coupled ? disks_.torque_cpl.data() : nullptr;
   parallel_for(n, [=](std::size_t b, std::size_t e) {
     const std::uint32_t* __restrict fi = first_i;
     const std::uint32_t* __restrict oj = off_j;
@@ -544,6 +553,11 @@ void DemModule::gather() {
       gx[d] = fx + ex[d];
       gy[d] = fy + ey[d];
       gt[d] = -r[d] * fs;  // every contact's torque on a disk is -radius * Fs
+      if (coupled) {
+        gx[d] += CX[d];
+        gy[d] += CY[d];
+        gt[d] += CT[d];
+      }
     }
   });
   walls_.add_forces(disks_);
@@ -666,7 +680,7 @@ void DemModule::finish_step(double t_end_s) {
   double power = 0.0;
   for (std::size_t k = 0; k < load_disk_.size(); ++k) {
     const auto d = load_disk_[k];
-    power += disks_.fx_ext[d] * sync_velocity(d, 0) + disks_.fy_ext[d] * sync_velocity(d, 1);
+    power += disks_.fx_ext[d] * end_velocity(d, 0) + disks_.fy_ext[d] * end_velocity(d, 1);
   }
   // A prescribed disk is held by whatever force cancels the others: its power is -F.v.
   for (auto d : prescribed_disks_)
@@ -675,9 +689,36 @@ void DemModule::finish_step(double t_end_s) {
   power += walls_.power_w(t_end_s);  // the platens move at prescribed (synchronous) velocity
   external_work_j_ += 0.5 * dt_s_ * (load_power_w_ + power);
   load_power_w_ = power;
+  if (scene_.disks_coupled) {
+    // The coupling forces on every disk (the gas's impulse of the step), trapezoidal in time as
+    // the loads; part of the external work, and kept apart as the work the coupling did.
+    const double cpl = ordered_sum(disks_.size(), [&](std::size_t b, std::size_t e) {
+      double p = 0.0;
+      for (std::size_t d = b; d < e; ++d) {
+        if (disks_.fx_cpl[d] == 0.0 && disks_.fy_cpl[d] == 0.0 && disks_.torque_cpl[d] == 0.0)
+          continue;
+        p += disks_.fx_cpl[d] * end_velocity(d, 0) + disks_.fy_cpl[d] * end_velocity(d, 1) +
+             disks_.torque_cpl[d] * end_velocity(d, 2);
+      }
+      return p;
+    });
+    const double w = 0.5 * dt_s_ * (coupling_power_w_ + cpl);
+    coupling_work_j_ += w;
+    external_work_j_ += w;
+    coupling_power_w_ = cpl;
+  }
   // Leapfrog: the two half kicks of velocity Verlet fused into one, v(t+3dt/2) = v(t+dt/2) +
   // a(t+dt) dt (Cundall & Strack's central difference scheme).
   kick(dt_s_);
+}
+
+double DemModule::end_velocity(std::size_t d, int component) const {
+  // Before the kick the store holds v(t + dt/2) and the forces of t + dt.
+  const double v = component == 0 ? disks_.vx[d] : component == 1 ? disks_.vy[d] : disks_.omega[d];
+  if (disks_.prescribed[d]) return v;
+  const double f = component == 0 ? disks_.fx[d] : component == 1 ? disks_.fy[d] : disks_.torque[d];
+  const double inertia = component == 2 ? disks_.inertia_kg_m2[d] : disks_.mass_kg[d];
+  return v + 0.5 * dt_s_ * f / inertia;
 }
 
 double DemModule::sync_velocity(std::size_t d, int component) const {
@@ -709,6 +750,9 @@ void DemModule::collect_cracks(double t_s) {
       pending_.length.push_back(2.0 * std::min(disks_.radius_m[a], disks_.radius_m[b]));
       const bool tensile = f & kBrokeTensile;
       pending_.type.push_back(tensile ? 1.0 : 2.0);
+      const bool gas = disks_.gas_touched[a] || disks_.gas_touched[b];
+      pending_.gas.push_back(gas ? 1.0 : 0.0);
+      if (gas) (tensile ? gas_tensile_cracks_ : gas_shear_cracks_)++;
       pending_.id_i.push_back(disks_.id[a]);
       pending_.id_j.push_back(disks_.id[b]);
       (tensile ? tensile_cracks_ : shear_cracks_)++;
@@ -785,7 +829,8 @@ void DemModule::attach(StepGraph& g) {
   if (!walls_.empty())
     g.add(Stage::kForces, "dem.walls", {"disks.position", "disks.velocity"}, {"walls.forces"},
           [this](const StepContext& c) { walls_.compute(disks_, c.t_s + dt_s_, dt_s_); });
-  g.add(Stage::kGather, "dem.gather", {"contacts.forces", "walls.forces"}, {"disks.force"},
+  g.add(Stage::kGather, "dem.gather", {"contacts.forces", "walls.forces", "disks.coupling_force"},
+        {"disks.force"},
         [this](const StepContext&) { gather(); });
   g.add(Stage::kIntegrate, "dem.kick", {"disks.force", "disks.external_force"},
         {"disks.velocity"}, [this](const StepContext& c) { finish_step(c.t_s + dt_s_); });
@@ -809,6 +854,11 @@ void DemModule::declare_output(ResultFile& out) {
                            "external_work_j"})
     out.add_series_column(std::string("dem.") + name, "J/m");
   out.add_series_column("dem.energy_error", "1");
+  if (scene_.disks_coupled) {
+    for (const char* name : {"gas_tensile_cracks", "gas_shear_cracks"})
+      out.add_series_column(std::string("dem.") + name, "1");
+    out.add_series_column("dem.coupling_work_j", "J/m");
+  }
   crack_log_ = out.add_log("cracks");
   for (const auto& [n, u] : std::vector<std::pair<std::string, std::string>>{
            {"time_s", "s"},
@@ -818,7 +868,8 @@ void DemModule::declare_output(ResultFile& out) {
            {"length_m", "m"},
            {"type", "1 tensile, 2 shear"},
            {"disk_i", "id"},
-           {"disk_j", "id"}})
+           {"disk_j", "id"},
+           {"gas", "1 gas had touched either disk when the bond failed, 0 not"}})
     out.add_log_column(crack_log_, n, u);
   frame_set_ = out.add_frame_set("disks", disks_.size());
   for (const auto& [n, u] : std::vector<std::pair<std::string, std::string>>{{"x_m", "m"},
@@ -837,7 +888,18 @@ void DemModule::declare_output(ResultFile& out) {
   if (lab_) lab_->declare_output(out);
 }
 
+void DemModule::post_ledger() const {
+  auto& L = scene_.ledger;
+  L["dem.initial_j"] = initial_energy_j_;
+  L["dem.kinetic_j"] = kinetic_energy();
+  L["dem.strain_j"] = strain_energy();
+  L["dem.dissipated_j"] = dissipated_energy();
+  L["dem.external_work_j"] = external_work_j_;
+  L["dem.coupling_work_j"] = coupling_work_j_;
+}
+
 void DemModule::sample_series(std::vector<double>& row) {
+  post_ledger();
   row.push_back(static_cast<double>(tensile_cracks_));
   row.push_back(static_cast<double>(shear_cracks_));
   row.push_back(static_cast<double>(bonded_contacts()));
@@ -846,6 +908,11 @@ void DemModule::sample_series(std::vector<double>& row) {
   row.push_back(dissipated_energy());
   row.push_back(external_work_j_);
   row.push_back(energy_error());
+  if (scene_.disks_coupled) {
+    row.push_back(static_cast<double>(gas_tensile_cracks_));
+    row.push_back(static_cast<double>(gas_shear_cracks_));
+    row.push_back(coupling_work_j_);
+  }
   walls_.sample_series(row);
   if (lab_) lab_->sample_series(row);
 }
@@ -877,7 +944,7 @@ void DemModule::write_events(ResultFile& out) {
   if (lab_) lab_->write_events(out);
   if (pending_.t.empty()) return;
   out.append_log(crack_log_, {pending_.t, pending_.x, pending_.y, pending_.angle, pending_.length,
-                              pending_.type, pending_.id_i, pending_.id_j});
+                              pending_.type, pending_.id_i, pending_.id_j, pending_.gas});
   pending_.clear();
 }
 
@@ -948,6 +1015,7 @@ void DemModule::hash_state(StateHasher& h) const {
 }
 
 void DemModule::summarize(nlohmann::json& out) const {
+  post_ledger();
   out["disks"] = disks_.size();
   out["contacts"] = contacts_.size();
   out["bonded_contacts"] = bonded_contacts();
@@ -958,6 +1026,12 @@ void DemModule::summarize(nlohmann::json& out) const {
   out["dissipated_energy_j"] = dissipated_energy();
   out["external_work_j"] = external_work_j_;
   out["energy_balance_error"] = energy_error();
+  if (scene_.disks_coupled) {
+    // Cracks between disks of which the gas had touched one by the time the bond failed.
+    out["gas_tensile_cracks"] = gas_tensile_cracks_;
+    out["gas_shear_cracks"] = gas_shear_cracks_;
+    out["coupling_work_j"] = coupling_work_j_;
+  }
   out["neighbour_rebuilds"] = rebuilds_;
   for (const auto& w : walls_.all())
     out["walls"][w.name] = {{"force_x_n_per_m", w.force_x}, {"force_y_n_per_m", w.force_y},

@@ -68,10 +68,14 @@ class DemModule final : public Module {
   double strain_energy() const;
   double dissipated_energy() const { return dissipated_j_ + walls_.dissipated_j(); }
   double external_work() const { return external_work_j_; }
+  /// The part of external_work() the coupling slot did (the gas on the rock).
+  double coupling_work() const { return coupling_work_j_; }
   /// (kinetic + strain + dissipated - external work - initial) / max(initial, external work).
   double energy_error() const;
   std::size_t tensile_cracks() const { return tensile_cracks_; }
   std::size_t shear_cracks() const { return shear_cracks_; }
+  std::size_t gas_tensile_cracks() const { return gas_tensile_cracks_; }
+  std::size_t gas_shear_cracks() const { return gas_shear_cracks_; }
   std::size_t bonded_contacts() const;
   std::size_t neighbour_rebuilds() const { return rebuilds_; }
   const PackingStats& packing_stats() const { return packing_stats_; }
@@ -89,9 +93,13 @@ class DemModule final : public Module {
   void remap_after_reorder(std::span<const std::uint32_t> new_to_old);
   std::uint8_t contact_material(std::uint32_t a, std::uint32_t b) const;
   void kick(double dt);
+  /// The rock's energy accounts into Scene::ledger.
+  void post_ledger() const;
   /// Velocity (component 0, 1) or angular velocity (2) at the end of the last step; the store
   /// holds half-step velocities once the run has started.
   double sync_velocity(std::size_t d, int component) const;
+  /// The same inside finish_step, before the kick: v(t + dt) = v(t + dt/2) + a(t + dt) dt / 2.
+  double end_velocity(std::size_t d, int component) const;
   bool started_ = false;
 
   Scene& scene_;
@@ -133,16 +141,18 @@ class DemModule final : public Module {
 
   // Energy bookkeeping (J per metre of thickness).
   double dissipated_j_ = 0.0, external_work_j_ = 0.0, load_power_w_ = 0.0;
+  double coupling_work_j_ = 0.0, coupling_power_w_ = 0.0;  // of the coupling slot
   double initial_energy_j_ = 0.0;
   std::vector<double> damping_scratch_;  // per-disk damping work of the current half kick
 
   // Cracks.
   std::size_t tensile_cracks_ = 0, shear_cracks_ = 0;
+  std::size_t gas_tensile_cracks_ = 0, gas_shear_cracks_ = 0;  // of those, with gas (gas_touched)
   int crack_log_ = -1, frame_set_ = -1;
   struct PendingCracks {
-    std::vector<double> t, x, y, angle, length, type, id_i, id_j;
+    std::vector<double> t, x, y, angle, length, type, id_i, id_j, gas;
     void clear() {
-      for (auto* v : {&t, &x, &y, &angle, &length, &type, &id_i, &id_j}) v->clear();
+      for (auto* v : {&t, &x, &y, &angle, &length, &type, &id_i, &id_j, &gas}) v->clear();
     }
   } pending_;
   std::vector<double> frame_buffer_;

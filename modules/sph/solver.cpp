@@ -140,6 +140,8 @@ void GasDynamics::predict(double dt_s, bool zero_external) {
         s_.fx_ext[i] = 0.0;
         s_.fy_ext[i] = 0.0;
       }
+      s_.jx_ext[i] = 0.0;
+      s_.jy_ext[i] = 0.0;
     }
   });
   // Walls: a particle that crossed one (possible only if the images could not stop it within
@@ -1513,8 +1515,14 @@ void GasDynamics::integrate() {
     for (std::size_t i = b; i < e; ++i) {
       s_.ax[i] += s_.fx_ext[i] / s_.m[i];
       s_.ay[i] += s_.fy_ext[i] / s_.m[i];
-      s_.vx[i] = vx_half_[i] + half * s_.ax[i];
-      s_.vy[i] = vy_half_[i] + half * s_.ay[i];
+      // The substep's impulse (if any) acted on the half-step velocity, after the drift.
+      double vhx = vx_half_[i], vhy = vy_half_[i];
+      if (s_.jx_ext[i] != 0.0 || s_.jy_ext[i] != 0.0) {
+        vhx += s_.jx_ext[i] / s_.m[i];
+        vhy += s_.jy_ext[i] / s_.m[i];
+      }
+      s_.vx[i] = vhx + half * s_.ax[i];
+      s_.vy[i] = vhy + half * s_.ay[i];
       s_.u[i] = u_half_[i] + half * s_.du[i];
     }
   });

@@ -178,7 +178,8 @@ class GasDynamics {
   }
   void compute_density();      ///< h solve, density, Omega, gradients, switch, EOS, images
   void compute_hydro_forces(); ///< pair forces, each particle summing its row
-  void integrate();            ///< second half kick with a + f_ext/m; next critical step
+  void integrate();            ///< second half kick with a + f_ext/m, then v += j_ext/m; next
+                               ///< critical step
 
   void step(double dt_s) {
     predict(dt_s);

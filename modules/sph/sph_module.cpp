@@ -465,8 +465,9 @@ void SphModule::attach(StepGraph& g) {
 
 void SphModule::predict_substep(const StepContext& c) {
   // The external (coupling) forces are cleared: a coupling task of the substep writes them
-  // anew, after the drift.
+  // anew, after the drift. Their work in this first half kick first (external_work).
   last_dt_ = c.dt_s;
+  external_work_j_ += external_kick_work(0.5 * c.dt_s, false);
   solver_->predict(c.dt_s, true);
   if (c.substep == 0) substeps_last_ = 0;
   ++substeps_last_;
@@ -474,20 +475,36 @@ void SphModule::predict_substep(const StepContext& c) {
   if (c.last_substep) substeps_max_ = std::max(substeps_max_, substeps_last_);
 }
 
-void SphModule::integrate_substep() {
-  // External work f_ext . v over the substep, trapezoid between the predicted and the final
-  // velocity (second order, like the kick-drift-kick scheme itself).
+double SphModule::external_kick_work(double half, bool after) const {
+  // A half kick takes v_a to v_b = v_a + half (a_hydro + f / m): the external force's share of
+  // the kinetic energy it adds is exactly half f . (v_a + v_b) / 2. Before the first half kick
+  // (predict) the store holds v_a and the whole acceleration. After the second (integrate) it
+  // holds v_b; the substep's impulse j acted before that kick, on the half-step velocity v_h
+  // (v_h -> v_h + j / m), and its work is j . (2 v_h + j / m) / 2.
   const GasStore& s = scene_.gas;
-  auto power = [&] {
-    return ordered_sum(s.count, [&](std::size_t b, std::size_t e) {
-      double w = 0.0;
-      for (std::size_t i = b; i < e; ++i) w += s.fx_ext[i] * s.vx[i] + s.fy_ext[i] * s.vy[i];
-      return w;
-    });
-  };
-  const double w0 = power();
+  return ordered_sum(s.count, [&](std::size_t b, std::size_t e) {
+    double w = 0.0;
+    for (std::size_t i = b; i < e; ++i) {
+      const bool force = s.fx_ext[i] != 0.0 || s.fy_ext[i] != 0.0;
+      const bool impulse = after && (s.jx_ext[i] != 0.0 || s.jy_ext[i] != 0.0);
+      if (!force && !impulse) continue;
+      const double sign = after ? -1.0 : 1.0;
+      const double ox = s.vx[i] + sign * half * s.ax[i], oy = s.vy[i] + sign * half * s.ay[i];
+      if (force)
+        w += half * (s.fx_ext[i] * 0.5 * (s.vx[i] + ox) + s.fy_ext[i] * 0.5 * (s.vy[i] + oy));
+      if (impulse) {
+        // ox, oy: the half-step velocity after the impulse.
+        const double bx = ox - s.jx_ext[i] / s.m[i], by = oy - s.jy_ext[i] / s.m[i];
+        w += s.jx_ext[i] * 0.5 * (bx + ox) + s.jy_ext[i] * 0.5 * (by + oy);
+      }
+    }
+    return w;
+  });
+}
+
+void SphModule::integrate_substep() {
   solver_->integrate();
-  external_work_j_ += 0.5 * (w0 + power()) * last_dt_;
+  external_work_j_ += external_kick_work(0.5 * last_dt_, true);
 }
 
 void SphModule::check_health() const {
@@ -511,8 +528,18 @@ void SphModule::declare_output(ResultFile& out) {
   out.set_frame_geometry(frames_, "x_m", "y_m");
 }
 
+void SphModule::post_ledger(const Totals& t) const {
+  auto& L = scene_.ledger;
+  L["sph.initial_j"] = initial_.energy_j();
+  L["sph.total_j"] = t.energy_j();
+  L["sph.kinetic_j"] = t.kinetic_j;
+  L["sph.internal_j"] = t.internal_j;
+  L["sph.external_work_j"] = external_work_j_;
+}
+
 void SphModule::sample_series(std::vector<double>& row) {
   const Totals t = solver_->totals();
+  post_ledger(t);
   const double e0 = initial_.energy_j();
   const double err = (t.energy_j() - e0 - external_work_j_) / (std::abs(e0) > 0 ? std::abs(e0) : 1.0);
   const GasStore& s = scene_.gas;
@@ -565,6 +592,7 @@ void SphModule::hash_state(StateHasher& h) const {
 
 void SphModule::summarize(nlohmann::json& out) const {
   const Totals t = solver_->totals();
+  post_ledger(t);
   const SolverStats& st = solver_->stats();
   out["particles"] = scene_.gas.count;
   out["gas_time_s"] = solver_->time_s();

@@ -43,10 +43,16 @@ class SphModule final : public Module {
   void predict_substep(const StepContext& c);
   void check_health() const;
   void integrate_substep();
+  /// Work of the external forces in one half kick of length `half`, s (before the first half
+  /// kick of a substep, or after the second).
+  double external_kick_work(double half, bool after) const;
   GasDynamics& solver() { return *solver_; }
   std::int64_t substeps_total() const { return substeps_total_; }
 
  private:
+  /// The gas's energy accounts into Scene::ledger.
+  void post_ledger(const Totals& t) const;
+
   Scene& scene_;
   std::vector<Eos> eos_;
   std::vector<std::string> material_names_;

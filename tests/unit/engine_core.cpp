@@ -199,7 +199,7 @@ TEST(StepGraph, RunsStagesInOrderAndRefusesConflictingWrites) {
   g.run(c0);
   g.run(c1);
   EXPECT_EQ(log, (std::vector<std::string>{"a", "b", "c", "a", "b", "c"}));
-  EXPECT_NE(g.dot().find("cluster_0_2"), std::string::npos);
+  EXPECT_NE(g.dot().find("cluster_0_3"), std::string::npos);
 
   StepGraph bad;
   bad.add(Stage::kForces, "p", {}, {"f"}, [](const StepContext&) {});
