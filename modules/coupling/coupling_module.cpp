@@ -253,13 +253,6 @@ void CouplingModule::gas_disk_forces(const StepContext& c) {
       for (std::uint32_t p = first[i]; p < first[i + 1]; ++p) {
         fpx_[p] = fpy_[p] = energy_[p] = delta_[p] = 0.0;
       }
-      int touching = 0;
-      for (std::uint32_t p = first[i]; p < first[i + 1]; ++p) {
-        const std::uint32_t k = pd_[p];
-        const double dx = xi - (d.x[k] + d.vx[k] * s), dy = yi - (d.y[k] + d.vy[k] * s);
-        const double reach = rc_[i] + d.radius_m[k];
-        if (dx * dx + dy * dy < reach * reach) ++touching;
-      }
       // An impulsive law sweeps the pairs again while a correction pushed the particle into a
       // disk it had already left behind (at most kSweeps times); a smooth force once.
       for (int sweep = 0; sweep < (impulsive ? kSweeps : 1); ++sweep) {
@@ -278,7 +271,6 @@ void CouplingModule::gas_disk_forces(const StepContext& c) {
           ps.approach_m_per_s = -((vx - d.vx[k]) * nx + (vy - d.vy[k]) * ny);
           ps.inv_mass_sum = 1.0 / g.m[i] + (d.prescribed[k] ? 0.0 : 1.0 / d.mass_kg[k]);
           ps.dt_s = dt;
-          ps.squeezed = touching > 1;
           const double fn = std::visit([&](const auto& law) { return law.normal_force(ps); }, law_);
           fpx_[p] += fn * nx;
           fpy_[p] += fn * ny;
@@ -290,13 +282,8 @@ void CouplingModule::gas_disk_forces(const StepContext& c) {
           vy += fn * ny * dt / g.m[i];
           // Out of the disk: by the law's separation while the impact acts, else to the
           // surface (a particle that entered while moving out, pushed by a neighbouring disk).
-          double sep = 0.0;
-          if (fn > 0.0) {
-            if (const auto* r = std::get_if<RestitutionLaw>(&law_))
-              sep = r->separation(delta, ps.squeezed);
-            else
-              sep = std::visit([&](const auto& law) { return law.separation(delta); }, law_);
-          }
+          const double sep =
+              fn > 0.0 ? std::visit([&](const auto& law) { return law.separation(delta); }, law_) : 0.0;
           const double out = std::max(sep, delta) / (g.m[i] * ps.inv_mass_sum);
           xi += out * nx;
           yi += out * ny;

@@ -25,9 +25,6 @@ struct PairState {
   double approach_m_per_s = 0.0; ///< relative normal speed, > 0 when the gas moves into the disk
   double inv_mass_sum = 0.0;     ///< 1/m_disk + 1/m_gas, per kg/m (1/m_gas for a held disk)
   double dt_s = 0.0;             ///< the step the force acts over
-  /// The particle overlaps two or more disks at once: it is in a gap narrower than its contact
-  /// diameter, where an elastic law would pump energy into it (two surfaces closing on it).
-  bool squeezed = false;
 };
 
 /// The paper's law, Eqs. 7-9.
@@ -70,15 +67,14 @@ struct PenaltyLaw {
 /// the pair's normal kinetic energy is kept and the particle reflected specularly off the
 /// moving surface; the penetration is at most the approach speed times one step, and there is
 /// no stiffness to bound the step. e = 0 is the paper's fn1 alone, with the particle put back on
-/// the surface. A squeezed particle (PairState::squeezed) meets its disks with e = 0: it leaves
-/// the gap with their motion instead of gaining speed between them.
+/// the surface.
 struct RestitutionLaw {
   static constexpr std::string_view name = "elastic";
   static constexpr bool impulsive = true;
   double restitution = 1.0;
   double normal_force(const PairState& p) const {
     if (p.delta_m <= 0.0 || p.approach_m_per_s <= 0.0) return 0.0;
-    return (1.0 + (p.squeezed ? 0.0 : restitution)) * p.approach_m_per_s / (p.dt_s * p.inv_mass_sum);
+    return (1.0 + restitution) * p.approach_m_per_s / (p.dt_s * p.inv_mass_sum);
   }
   double energy(double) const { return 0.0; }
   double stiffness_bound() const { return 0.0; }
@@ -86,9 +82,6 @@ struct RestitutionLaw {
   /// point where it would be had it bounced at the surface with the reversed speed e times the
   /// approach (specular reflection for e = 1, as a straight wall reflects in GasDynamics).
   double separation(double delta_m) const { return (1.0 + restitution) * delta_m; }
-  double separation(double delta_m, bool squeezed) const {
-    return squeezed ? delta_m : separation(delta_m);
-  }
 };
 
 using GasDiskLaw = std::variant<RestitutionLaw, PenaltyLaw, PaperLaw>;

@@ -1,0 +1,284 @@
+// The gas-disk coupling through the engine (modules/coupling): two bodies against hand
+// derivations, momentum to round-off in a scene of gas and free disks, and no gas leaking
+// through intact rock.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "modules/coupling/coupling_module.hpp"
+#include "support/cli.hpp"
+#include "support/h5.hpp"
+#include "support/sim.hpp"
+
+using namespace rb;
+using namespace rb::test;
+
+namespace {
+
+const nlohmann::json kRock = {{"kn_pa", 6.2e10},
+                              {"ks_pa", 3.54e10},
+                              {"normal_bond_n_per_m", 10.5e3},
+                              {"shear_bond_n_per_m", 105e3},
+                              {"friction", 0.5}};
+
+/// One gas particle (a 30 um disc of PETN density, 3.73e-6 kg/m) flying at 1000 m/s along x at
+/// one free disk of radius 0.4 mm (1.34e-3 kg/m), 0.6 mm away.
+nlohmann::json two_bodies(const std::string& law) {
+  nlohmann::json gd = {{"law", law}, {"contact_radius_m", 15e-6}};
+  return {{"modules",
+           {{"dem",
+             {{"specimen", {{"shape", "list"}, {"disks", {{0.6e-3, 0.0, 0.4e-3}}}}},
+              {"density_kg_per_m3", 2661},
+              {"contact", kRock}}},
+            {"sph",
+             {{"materials", {{"petn", {{"eos", "ideal_gas"}, {"gamma", 3.0}}}}},
+              {"setup",
+               {{"kind", "disc"},
+                {"radius_m", 0.03e-3},
+                {"particles", 1},
+                {"density_kg_per_m3", 1320},
+                {"specific_energy_j_per_kg", 1.0},
+                {"profile",
+                 {{"along", "x"}, {"at_m", {-1, 1}}, {"velocity_m_per_s", {1000, 1000}}}}}}}},
+            {"coupling", {{"gas_disk", gd}}}}},
+          {"time", {{"end_s", 0.5e-6}, {"dt_s", "auto"}}},
+          {"output", {{"series_interval_s", 0.1e-6}}}};
+}
+
+struct TwoBodyEnd {
+  double gas_px, disk_px, gas_ke, disk_ke, ke0, px0, dissipated;
+};
+
+TwoBodyEnd run_two_bodies(const std::string& law) {
+  Stepper st(two_bodies(law));
+  const GasStore& g = st.sim().scene().gas;
+  const DiskStore& d = st.sim().scene().disks;
+  TwoBodyEnd r{};
+  r.px0 = g.m[0] * g.vx[0];
+  r.ke0 = 0.5 * g.m[0] * (g.vx[0] * g.vx[0] + g.vy[0] * g.vy[0]);
+  const auto steps = static_cast<std::int64_t>(std::ceil(0.5e-6 / st.dt()));
+  st.step(steps);
+  r.gas_px = g.m[0] * g.vx[0];
+  r.gas_ke = 0.5 * g.m[0] * (g.vx[0] * g.vx[0] + g.vy[0] * g.vy[0]);
+  // The disk has no other force: its half-step velocity is its velocity.
+  r.disk_px = d.mass_kg[0] * d.vx[0];
+  r.disk_ke = 0.5 * d.mass_kg[0] * (d.vx[0] * d.vx[0] + d.vy[0] * d.vy[0]);
+  // The modules' energy accounts (Scene::ledger) as a series row or the summary would post them.
+  for (const auto& m : st.sim().modules()) {
+    nlohmann::json ignored;
+    m->summarize(ignored);
+  }
+  const auto& cpl = dynamic_cast<const coupling::CouplingModule&>(*st.sim().modules().back());
+  r.dissipated = cpl.dissipated_energy_j();
+  EXPECT_GT(cpl.max_penetration_ratio(), 0.0);  // they did meet
+  return r;
+}
+
+}  // namespace
+
+TEST(CouplingTwoBodies, ElasticImpactKeepsEnergyAndMomentum) {
+  // An elastic central impact of masses m and M: the gas leaves at -(M - m)/(M + m) v0, the
+  // disk at 2 m/(M + m) v0 (here -0.99445 v0 and 0.00555 v0).
+  const TwoBodyEnd r = run_two_bodies("elastic");
+  const double m = 1320 * M_PI * 0.03e-3 * 0.03e-3, M = 2661 * M_PI * 0.4e-3 * 0.4e-3;
+  EXPECT_NEAR(r.gas_px + r.disk_px, r.px0, 1e-12 * r.px0);
+  EXPECT_NEAR(r.gas_ke + r.disk_ke, r.ke0, 1e-12 * r.ke0);
+  EXPECT_NEAR(r.gas_px / r.px0, -(M - m) / (M + m), 1e-9);
+  EXPECT_NEAR(std::abs(r.dissipated), 0.0, 1e-9 * r.ke0);
+}
+
+TEST(CouplingTwoBodies, PaperLawStopsTheApproach) {
+  // Eq. 7 stops the relative normal approach in the step of the impact (a perfectly plastic
+  // impact: all but the centre-of-mass share m/(m + M) = 0.28 % of the energy goes); then Eq.
+  // 8's spring pushes the pair apart with the little energy it holds. Momentum stays exact.
+  const TwoBodyEnd r = run_two_bodies("paper");
+  EXPECT_NEAR(r.gas_px + r.disk_px, r.px0, 1e-12 * r.px0);
+  EXPECT_LT(r.gas_ke + r.disk_ke, 0.01 * r.ke0);
+  EXPECT_NEAR(r.dissipated, r.ke0 - r.gas_ke - r.disk_ke, 1e-6 * r.ke0);
+}
+
+TEST(CouplingTwoBodies, PenaltyReboundsWithTheIntegratorsError) {
+  // The spring alone is conservative; leapfrog at a step of 0.1 of the spring's limit
+  // 2 sqrt(m / Kn) loses or gains a little as the particle enters it mid-step (measured -0.6 %).
+  const TwoBodyEnd r = run_two_bodies("penalty");
+  EXPECT_NEAR(r.gas_px + r.disk_px, r.px0, 1e-12 * r.px0);
+  EXPECT_NEAR(r.gas_ke + r.disk_ke, r.ke0, 0.02 * r.ke0);
+}
+
+namespace {
+/// The paper's charge in the 5.25 mm borehole of a small disc of free, bonded disks.
+nlohmann::json charge_in_disc(double diameter_m, double end_s, double bond_factor) {
+  nlohmann::json rock = kRock;
+  rock["strength_factor"] = bond_factor;
+  return {{"modules",
+           {{"dem",
+             {{"specimen", disc_specimen(diameter_m, 0.00525)},
+              {"density_kg_per_m3", 2661},
+              {"contact", rock}}},
+            {"sph",
+             {{"materials", {{"petn", {{"eos", "ideal_gas"}, {"gamma", 3.0}}}}},
+              {"setup",
+               {{"kind", "disc"},
+                {"radius_m", 0.825e-3},
+                {"particles", 2430},
+                {"density_kg_per_m3", 1320},
+                {"specific_energy_j_per_kg", 5.73e6}}}}},
+            {"coupling", {{"gas_disk", {{"law", "elastic"}}}}}}},
+          {"time", {{"end_s", end_s}, {"dt_s", "auto"}}},
+          {"output", {{"series_interval_s", end_s / 4}}}};
+}
+}  // namespace
+
+TEST(CouplingMomentum, GasAndFreeDisksKeepTheirTotalMomentum) {
+  // The charge strikes a 16 mm disc of 1x rock and cracks it: every impulse the gas takes, the
+  // disks take in the same slow step (their half-step velocities after the kick), and the
+  // rock's own forces are pairwise, so the total momentum stays at its initial zero to
+  // round-off of the momenta exchanged.
+  Stepper st(charge_in_disc(0.016, 3e-6, 1.0));
+  const GasStore& g = st.sim().scene().gas;
+  const DiskStore& d = st.sim().scene().disks;
+  double worst = 0.0, scale = 0.0;
+  for (int leg = 0; leg < 6; ++leg) {
+    st.step(16);
+    double px = 0, py = 0, sx = 0;
+    for (std::size_t i = 0; i < g.count; ++i) {
+      px += g.m[i] * g.vx[i];
+      py += g.m[i] * g.vy[i];
+      sx += g.m[i] * std::hypot(g.vx[i], g.vy[i]);
+    }
+    for (std::size_t k = 0; k < d.size(); ++k) {
+      px += d.mass_kg[k] * d.vx[k];
+      py += d.mass_kg[k] * d.vy[k];
+      sx += d.mass_kg[k] * std::hypot(d.vx[k], d.vy[k]);
+    }
+    worst = std::max(worst, std::hypot(px, py));
+    scale = std::max(scale, sx);
+  }
+  const auto& dem = st.dem();
+  EXPECT_GT(dem.tensile_cracks() + dem.shear_cracks(), 0u);  // the gas did crack the rock
+  EXPECT_LT(worst, 1e-12 * scale) << "largest |P| " << worst << " against sum |p| " << scale;
+}
+
+TEST(CouplingNoLeak, GasStaysInTheBoreholeOfIntactRock) {
+  // An unbreakable 20 mm disc (bonds 1e6 times the paper's) around the charge, its disks free:
+  // the pores between bonded disks are closed, so after 50 us no gas particle may lie more than
+  // one disk diameter (1.02 mm) beyond the borehole wall.
+  const auto dir = scratch("coupling-noleak");
+  const auto r = run_case_json(charge_in_disc(0.020, 50e-6, 1e6), dir, 2);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto s = read_json(dir / "out" / "summary.json");
+  EXPECT_EQ(s["modules"]["dem"]["tensile_cracks"], 0);
+  const hid_t f = H5Fopen((dir / "out" / "result.h5").c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  ASSERT_GE(f, 0);
+  const auto x = read_2d(f, "/frames/gas/x_m"), y = read_2d(f, "/frames/gas/y_m");
+  const auto t = read_all(f, "/frames/gas/time_s");
+  H5Fclose(f);
+  ASSERT_NEAR(t.back(), 50e-6, 0.1e-6);
+  const std::size_t n = 2430, last = x.size() - n;
+  double r_max = 0.0;
+  for (std::size_t i = 0; i < n; ++i) r_max = std::max(r_max, std::hypot(x[last + i], y[last + i]));
+  EXPECT_LT(r_max, 0.5 * 0.00525 + 2 * 0.51e-3) << "a gas particle reached r = " << r_max;
+  EXPECT_GT(r_max, 0.5 * 0.00525 - 0.2e-3);  // the gas did fill the borehole
+}
+
+namespace {
+/// The paper's charge in the borehole of an immovable 12 mm ring of disks (every disk held at
+/// rest, bonds unbreakable).
+nlohmann::json rigid_borehole(const std::string& law, double end_s) {
+  nlohmann::json c = charge_in_disc(0.012, end_s, 1e6);
+  c["modules"]["dem"]["loading"] = {
+      {"prescribed_velocity",
+       {{{"region", {{"shape", "annulus"}, {"center_m", {0, 0}}, {"outer_radius_m", 1.0}}},
+         {"velocity_m_per_s", {0, 0}}}}}};
+  c["modules"]["coupling"]["gas_disk"] = {{"law", law}};
+  return c;
+}
+
+struct WallPressure {
+  double arrival_s = 0.0;     ///< the first slow step with a gas force on the wall
+  double wall_pa = 0.0;       ///< mean radial force on the wall over 2 pi R_b, over the window
+  double internal_j = 0.0;    ///< the gas's mean internal energy over the window, J/m
+  double energy_error = 0.0;  ///< the gas's energy at the end against its start
+  double max_penetration = 0.0;
+};
+
+WallPressure measure_wall(const std::string& law, double from_s, double to_s) {
+  Stepper st(rigid_borehole(law, to_s));
+  const GasStore& g = st.sim().scene().gas;
+  const DiskStore& d = st.sim().scene().disks;
+  const double rb = 0.5 * 0.00525;
+  double e0 = 0.0;
+  for (std::size_t i = 0; i < g.count; ++i) e0 += g.m[i] * g.u[i];
+  WallPressure w;
+  double sum_wall = 0.0, sum_u = 0.0;
+  int n = 0;
+  const auto steps = static_cast<std::int64_t>(std::ceil(to_s / st.dt()));
+  for (std::int64_t k = 0; k < steps; ++k) {
+    st.step(1);
+    const double t = st.t();
+    double radial = 0.0;
+    for (std::size_t q = 0; q < d.size(); ++q) {
+      const double r = std::hypot(d.x[q], d.y[q]);
+      radial += (d.fx_cpl[q] * d.x[q] + d.fy_cpl[q] * d.y[q]) / r;
+    }
+    if (w.arrival_s == 0.0 && radial > 0.0) w.arrival_s = t - st.dt();
+    if (t < from_s) continue;
+    double u = 0.0;
+    for (std::size_t i = 0; i < g.count; ++i) u += g.m[i] * g.u[i];
+    sum_wall += radial / (2.0 * M_PI * rb);
+    sum_u += u;
+    ++n;
+  }
+  w.wall_pa = sum_wall / n;
+  w.internal_j = sum_u / n;
+  double e1 = 0.0;
+  for (std::size_t i = 0; i < g.count; ++i)
+    e1 += g.m[i] * (g.u[i] + 0.5 * (g.vx[i] * g.vx[i] + g.vy[i] * g.vy[i]));
+  w.energy_error = e1 / e0 - 1.0;
+  const auto& cpl = dynamic_cast<const coupling::CouplingModule&>(*st.sim().modules().back());
+  w.max_penetration = cpl.max_penetration_ratio();
+  return w;
+}
+}  // namespace
+
+TEST(CouplingRigidBorehole, WallPressureFollowsTheGasEnergy) {
+  // The charge in an immovable ring of disks: the gas reaches the wall, rings, and settles.
+  const WallPressure w = measure_wall("elastic", 5e-6, 10e-6);
+  // The exact vacuum front of the gamma = 3 gas runs at 2 c0 / (gamma - 1) = c0 = 5.86 km/s
+  // (c0 = sqrt(gamma P0 / rho0), P0 = 15.1 GPa): it crosses the 1.785 mm from the charge's
+  // edge to the contact surface (the wall less the particles' contact radius, 15 um) in
+  // 0.305 us. SPH's front particles carry mass and lag the exact front, whose density is
+  // zero: the first force on the wall comes 23 % later (0.375 us, measured).
+  const double c0 = std::sqrt(3.0 * 15.1e9 / 1320.0);
+  const double t_exact = (0.5 * 0.00525 - 15e-6 - 0.825e-3) / c0;
+  EXPECT_GT(w.arrival_s, t_exact - 0.04e-6);
+  EXPECT_LT(w.arrival_s, 1.3 * t_exact);
+  // Once the ringing has settled (5-10 us, about 5 crossings of the borehole at the gas's
+  // sound speed), the wall carries the pressure of the gas's internal energy spread over the
+  // borehole's area: (gamma - 1) U / (pi R_b^2), U its mean over the window (about 1.49 GPa;
+  // the kinetic energy still ringing is a few per cent). Measured: 5.5 % below it. The wall
+  // is a ring of disks, not a circle: the gas fills part of the pores between them, and its
+  // particles' centres stay a contact radius off the disks, so the gas's own area is not
+  // exactly pi R_b^2.
+  const double p_energy = 2.0 * w.internal_j / (M_PI * 0.002625 * 0.002625);
+  std::printf("rigid borehole (elastic): first wall force %.3g s (exact front %.3g s), wall %.4g "
+              "Pa, (gamma-1) U / (pi Rb^2) %.4g Pa, gas energy error %.3g, max penetration %.3g\n",
+              w.arrival_s, t_exact, w.wall_pa, p_energy, w.energy_error, w.max_penetration);
+  EXPECT_NEAR(w.wall_pa, p_energy, 0.08 * p_energy);
+  // The elastic wall keeps the gas's energy to the gas's own integration error (+1.6 %
+  // measured, most of it in the first impact).
+  EXPECT_LT(std::abs(w.energy_error), 0.03);
+}
+
+TEST(CouplingRigidBorehole, PaperLawTakesTheImpactsEnergy) {
+  // The same with the paper's Eqs. 7-9: each impact removes the particle's normal approach
+  // (Eq. 7), so the gas loses energy at every strike and the wall pressure falls below the
+  // explosive's (gamma - 1) E0 / (pi R_b^2) = 1.494 GPa. Reported beside the elastic law.
+  const WallPressure w = measure_wall("paper", 5e-6, 10e-6);
+  const double p0 = 2.0 * 16172.8 / (M_PI * 0.002625 * 0.002625);
+  std::printf("rigid borehole (paper): first wall force %.3g s, wall %.4g Pa (%.1f %% of %.4g "
+              "Pa), gas energy change %.3g, max penetration %.3g\n",
+              w.arrival_s, w.wall_pa, 100.0 * w.wall_pa / p0, p0, w.energy_error, w.max_penetration);
+  EXPECT_LT(w.energy_error, -0.1);
+  EXPECT_LT(w.wall_pa, 0.9 * p0);
+}
