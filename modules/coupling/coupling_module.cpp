@@ -462,10 +462,14 @@ void CouplingModule::sample_series(std::vector<double>& row) {
 }
 
 void CouplingModule::hash_state(StateHasher& h) const {
-  h.add(jx_);
-  h.add(jy_);
+  // The state it carries between steps (the impulses are spent every slow step; the last
+  // substep's forces of a smooth law are not), and what it has seen.
   h.add(fx_prev_);
   h.add(fy_prev_);
+  h.add_value(max_pen_run_);
+  h.add_value(active_);
+  h.add_value(rebuilds_);
+  h.add_value(contact_substeps_);
 }
 
 void CouplingModule::summarize(nlohmann::json& out) const {

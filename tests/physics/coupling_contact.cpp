@@ -159,26 +159,45 @@ TEST(CouplingMomentum, GasAndFreeDisksKeepTheirTotalMomentum) {
   EXPECT_LT(worst, 1e-12 * scale) << "largest |P| " << worst << " against sum |p| " << scale;
 }
 
-TEST(CouplingNoLeak, GasStaysInTheBoreholeOfIntactRock) {
-  // An unbreakable 20 mm disc (bonds 1e6 times the paper's) around the charge, its disks free:
-  // the pores between bonded disks are closed, so after 50 us no gas particle may lie more than
-  // one disk diameter (1.02 mm) beyond the borehole wall.
+TEST(CouplingNoLeak, GasDoesNotPassBetweenTouchingDisks) {
+  // The charge inside a closed ring of 24 touching disks (radius 0.4 mm, centres on a circle of
+  // 0.4 mm / sin(pi / 24) = 3.064 mm, so neighbours touch exactly and are bonded), held in
+  // place: the only way out would be between two touching disks, narrower than a particle's
+  // contact diameter (30 um). After 50 us of the gas ringing inside, at 1.4 GPa, every
+  // particle is still inside the ring's inner surface plus its contact radius.
+  const int n = 24;
+  const double r = 0.4e-3, rc = r / std::sin(M_PI / n);
+  nlohmann::json disks = nlohmann::json::array();
+  for (int k = 0; k < n; ++k) {
+    const double a = 2.0 * M_PI * k / n;
+    disks.push_back({rc * std::cos(a), rc * std::sin(a), r});
+  }
+  nlohmann::json c = charge_in_disc(0.02, 50e-6, 1e6);
+  c["modules"]["dem"]["specimen"] = {{"shape", "list"}, {"disks", disks}};
+  c["modules"]["dem"]["loading"] = {
+      {"prescribed_velocity",
+       {{{"region", {{"shape", "annulus"}, {"center_m", {0, 0}}, {"outer_radius_m", 1.0}}},
+         {"velocity_m_per_s", {0, 0}}}}}};
+  c["output"]["frame_interval_s"] = 10e-6;
   const auto dir = scratch("coupling-noleak");
-  const auto r = run_case_json(charge_in_disc(0.020, 50e-6, 1e6), dir, 2);
-  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto res = run_case_json(c, dir, 2);
+  ASSERT_EQ(res.exit_code, 0) << res.output;
   const auto s = read_json(dir / "out" / "summary.json");
-  EXPECT_EQ(s["modules"]["dem"]["tensile_cracks"], 0);
+  EXPECT_EQ(s["modules"]["dem"]["bonded_contacts"], n);
   const hid_t f = H5Fopen((dir / "out" / "result.h5").c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
   ASSERT_GE(f, 0);
   const auto x = read_2d(f, "/frames/gas/x_m"), y = read_2d(f, "/frames/gas/y_m");
   const auto t = read_all(f, "/frames/gas/time_s");
   H5Fclose(f);
   ASSERT_NEAR(t.back(), 50e-6, 0.1e-6);
-  const std::size_t n = 2430, last = x.size() - n;
+  const std::size_t count = 2430;
   double r_max = 0.0;
-  for (std::size_t i = 0; i < n; ++i) r_max = std::max(r_max, std::hypot(x[last + i], y[last + i]));
-  EXPECT_LT(r_max, 0.5 * 0.00525 + 2 * 0.51e-3) << "a gas particle reached r = " << r_max;
-  EXPECT_GT(r_max, 0.5 * 0.00525 - 0.2e-3);  // the gas did fill the borehole
+  for (std::size_t k = 0; k < x.size(); ++k) r_max = std::max(r_max, std::hypot(x[k], y[k]));
+  // A particle may get into the wedge between two neighbours (the ring's inner surface lies at
+  // rc - r = 2.664 mm), never past the line of their centres, which lies inside the disks.
+  EXPECT_LT(r_max, rc) << "a gas particle reached r = " << r_max;
+  EXPECT_GT(r_max, rc - r - 0.2e-3);  // the gas did reach the ring
+  EXPECT_EQ(x.size() % count, 0u);
 }
 
 namespace {
@@ -281,4 +300,23 @@ TEST(CouplingRigidBorehole, PaperLawTakesTheImpactsEnergy) {
               w.arrival_s, w.wall_pa, 100.0 * w.wall_pa / p0, p0, w.energy_error, w.max_penetration);
   EXPECT_LT(w.energy_error, -0.1);
   EXPECT_LT(w.wall_pa, 0.9 * p0);
+}
+
+TEST(CouplingStop, AParticleDeepInsideADiskStopsTheRunWithItsOutput) {
+  // A penalty spring far too soft for the impact (Kn = 1e7 Pa: a 1000 m/s particle would go
+  // v sqrt(m / Kn) = 0.6 mm deep) lets the particle deeper than half the disk's radius: a
+  // numerical stop (exit 3) that names the particle, the disk and the time, with the summary
+  // and the output so far written.
+  nlohmann::json c = two_bodies("penalty");
+  c["modules"]["coupling"]["gas_disk"]["kn_pa"] = 1e7;
+  const auto dir = scratch("coupling-stop");
+  const auto r = run_case_json(c, dir);
+  EXPECT_EQ(r.exit_code, 3) << r.output;
+  const auto s = read_json(dir / "out" / "summary.json");
+  EXPECT_EQ(s["status"], "numerical_stop");
+  const std::string m = s["message"];
+  EXPECT_NE(m.find("coupling: gas particle 0"), std::string::npos) << m;
+  EXPECT_NE(m.find("of the radius of disk 0"), std::string::npos) << m;
+  EXPECT_NE(m.find("at t = "), std::string::npos) << m;
+  EXPECT_TRUE(std::filesystem::exists(dir / "out" / "result.h5"));
 }
