@@ -18,7 +18,7 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kDeepPenetration = 0.5;
 
 /// Sweeps over a particle's pairs for an impulsive law (CouplingModule::gas_disk_forces).
-constexpr int kSweeps = 4;
+constexpr int kSweeps = 32;
 
 }  // namespace
 

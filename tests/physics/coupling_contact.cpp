@@ -3,11 +3,13 @@
 // through intact rock.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 
 #include "modules/coupling/coupling_module.hpp"
 #include "support/cli.hpp"
 #include "support/h5.hpp"
+#include "support/lagrange1d.hpp"
 #include "support/sim.hpp"
 
 using namespace rb;
@@ -213,7 +215,11 @@ nlohmann::json rigid_borehole(const std::string& law, double end_s) {
   return c;
 }
 
+/// Windows of the wall-pressure history compared with the 1D reference.
+constexpr std::array<double, 6> kWindows = {0.3e-6, 0.5e-6, 1e-6, 2e-6, 5e-6, 10e-6};
+
 struct WallPressure {
+  std::array<double, 5> window_pa{};  ///< mean wall pressure in [kWindows[k], kWindows[k+1])
   double arrival_s = 0.0;     ///< the first slow step with a gas force on the wall
   double wall_pa = 0.0;       ///< mean radial force on the wall over 2 pi R_b, over the window
   double internal_j = 0.0;    ///< the gas's mean internal energy over the window, J/m
@@ -231,6 +237,7 @@ WallPressure measure_wall(const std::string& law, double from_s, double to_s) {
   WallPressure w;
   double sum_wall = 0.0, sum_u = 0.0;
   int n = 0;
+  std::array<int, 5> counts{};
   const auto steps = static_cast<std::int64_t>(std::ceil(to_s / st.dt()));
   for (std::int64_t k = 0; k < steps; ++k) {
     st.step(1);
@@ -241,6 +248,11 @@ WallPressure measure_wall(const std::string& law, double from_s, double to_s) {
       radial += (d.fx_cpl[q] * d.x[q] + d.fy_cpl[q] * d.y[q]) / r;
     }
     if (w.arrival_s == 0.0 && radial > 0.0) w.arrival_s = t - st.dt();
+    for (std::size_t q = 0; q + 1 < kWindows.size(); ++q)
+      if (t > kWindows[q] && t <= kWindows[q + 1]) {
+        w.window_pa[q] += radial / (2.0 * M_PI * rb);
+        ++counts[q];
+      }
     if (t < from_s) continue;
     double u = 0.0;
     for (std::size_t i = 0; i < g.count; ++i) u += g.m[i] * g.u[i];
@@ -250,6 +262,7 @@ WallPressure measure_wall(const std::string& law, double from_s, double to_s) {
   }
   w.wall_pa = sum_wall / n;
   w.internal_j = sum_u / n;
+  for (std::size_t q = 0; q < counts.size(); ++q) w.window_pa[q] /= std::max(counts[q], 1);
   double e1 = 0.0;
   for (std::size_t i = 0; i < g.count; ++i)
     e1 += g.m[i] * (g.u[i] + 0.5 * (g.vx[i] * g.vx[i] + g.vy[i] * g.vy[i]));
@@ -319,4 +332,34 @@ TEST(CouplingStop, AParticleDeepInsideADiskStopsTheRunWithItsOutput) {
   EXPECT_NE(m.find("of the radius of disk 0"), std::string::npos) << m;
   EXPECT_NE(m.find("at t = "), std::string::npos) << m;
   EXPECT_TRUE(std::filesystem::exists(dir / "out" / "result.h5"));
+}
+
+TEST(CouplingRigidBorehole, WallPressureHistoryFollowsA1DLagrangianReference) {
+  // The same charge and wall in 1D: staggered Lagrangian hydrodynamics in radius (800 cells,
+  // tests/support/lagrange1d.hpp), the wall at the borehole's radius. It strikes the wall at
+  // 0.3055 us (the exact vacuum front: 0.3073 us), overshoots and settles at (gamma - 1) E0 /
+  // (pi R_b^2). The SPH gas's wall pressure, as the mean over each window, against it.
+  CylinderLagrange ref(800, 0.825e-3, 1320.0, 5.73e6, 3.0, 0.5 * 0.00525);
+  std::array<double, 5> ref_pa{};
+  std::array<int, 5> counts{};
+  while (ref.time() < kWindows.back()) {
+    ref.step(1e-9);
+    for (std::size_t q = 0; q + 1 < kWindows.size(); ++q)
+      if (ref.time() > kWindows[q] && ref.time() <= kWindows[q + 1]) {
+        ref_pa[q] += ref.wall_pressure_pa();
+        ++counts[q];
+      }
+  }
+  for (std::size_t q = 0; q < counts.size(); ++q) ref_pa[q] /= counts[q];
+  const WallPressure w = measure_wall("elastic", 5e-6, 10e-6);
+  // Measured, SPH against the reference: 0.3-0.5 us -84.5 % (the strike: SPH's front arrives
+  // 0.07 us later, so most of this window is before it), 0.5-1 us +22.7 % (the strike then),
+  // 1-2 us +0.4 %, 2-5 us -6.3 %, 5-10 us -4.8 % (settled). The first window is not checked.
+  const std::array<double, 5> tol = {1.0, 0.25, 0.15, 0.10, 0.08};
+  for (std::size_t q = 0; q < ref_pa.size(); ++q) {
+    std::printf("window %.1f-%.1f us: SPH %.4g GPa, 1D reference %.4g GPa (%+.1f %%)\n",
+                kWindows[q] * 1e6, kWindows[q + 1] * 1e6, w.window_pa[q] * 1e-9, ref_pa[q] * 1e-9,
+                100.0 * (w.window_pa[q] / ref_pa[q] - 1.0));
+    if (q > 0) EXPECT_NEAR(w.window_pa[q], ref_pa[q], tol[q] * ref_pa[q]) << "window " << q;
+  }
 }
