@@ -176,6 +176,8 @@ def main():
         ax.set_xlabel("time (µs)")
         ax.set_ylabel("energy (kJ per m of thickness)")
         ax.set_xscale("symlog", linthresh=1.0)
+        ax.set_xlim(0.0, end_us)
+        ax.set_title("linear to 1 µs, logarithmic beyond", fontsize=9)
         ax.legend(fontsize=8)
         ax.grid(alpha=0.3)
         fig.tight_layout()
