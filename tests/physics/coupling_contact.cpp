@@ -10,6 +10,7 @@
 #include "support/cli.hpp"
 #include "support/h5.hpp"
 #include "support/lagrange1d.hpp"
+#include "modules/sph/exact/riemann.hpp"
 #include "support/sim.hpp"
 
 using namespace rb;
@@ -362,4 +363,107 @@ TEST(CouplingRigidBorehole, WallPressureHistoryFollowsA1DLagrangianReference) {
                 100.0 * (w.window_pa[q] / ref_pa[q] - 1.0));
     if (q > 0) EXPECT_NEAR(w.window_pa[q], ref_pa[q], tol[q] * ref_pa[q]) << "window " << q;
   }
+}
+
+namespace {
+/// Sod's shock tube (rho 1 / 0.125, P 1 / 0.1 Pa, gamma 1.4) in a 1 m long, 0.1 m wide strip of
+/// gas, walls at x = +-0.5 m; across it either periodic (an infinite slab: the 1D problem) or,
+/// with `disks`, open and closed by two rows of touching, held disks of radius 5 mm whose
+/// surfaces lie 1 mm beyond the gas. To 0.15 s with a fixed step of 0.1 ms for both.
+nlohmann::json channel(bool disks) {
+  nlohmann::json sph = {
+      {"materials", {{"air", {{"eos", "ideal_gas"}, {"gamma", 1.4}}}}},
+      {"setup",
+       {{"kind", "rectangle"},
+        {"min_m", {-0.5, -0.05}},
+        {"max_m", {0.5, 0.05}},
+        {"particles_x", 200},
+        {"density_kg_per_m3", 1.0},
+        {"pressure_pa", 1.0},
+        {"profile",
+         {{"along", "x"},
+          {"at_m", {-0.0025, 0.0025}},
+          {"density_kg_per_m3", {1.0, 0.125}},
+          {"pressure_pa", {1.0, 0.1}}}}}},
+      {"boundaries",
+       {{"x", {{"kind", "walls"}, {"range_m", {-0.5, 0.5}}}}}}};
+  nlohmann::json c = {{"time", {{"end_s", 0.15}, {"dt_s", 1e-4}}},
+                      {"output", {{"series_interval_s", 0.05}, {"frame_interval_s", 0.15}}}};
+  if (!disks) {
+    sph["boundaries"]["y"] = {{"kind", "periodic"}, {"range_m", {-0.05, 0.05}}};
+    c["modules"] = {{"sph", sph}};
+    return c;
+  }
+  const double r = 0.005, yc = 0.05 + 0.001 + r;
+  nlohmann::json list = nlohmann::json::array();
+  for (int k = 0; k <= 100; ++k)
+    for (const double y : {-yc, yc}) list.push_back({-0.5 + 2 * r * k, y, r});
+  c["modules"] = {
+      {"sph", sph},
+      {"dem",
+       {{"specimen", {{"shape", "list"}, {"disks", list}}},
+        {"density_kg_per_m3", 2661},
+        {"contact",
+         {{"kn_pa", 1e6}, {"ks_pa", 1e6}, {"normal_bond_n_per_m", 1e9},
+          {"shear_bond_n_per_m", 1e9}, {"friction", 0.5}}},
+        {"loading",
+         {{"prescribed_velocity",
+           {{{"region", {{"shape", "box"}, {"min_m", {-1, -1}}, {"max_m", {1, 1}}}},
+             {"velocity_m_per_s", {0, 0}}}}}}}}},
+      {"coupling", {{"gas_disk", {{"law", "elastic"}, {"contact_radius_m", 0.001}}}}}};
+  return c;
+}
+
+/// L1 of the SPH density against the exact Riemann solution over |x| < 0.4 m at the last frame,
+/// over all particles and over those nearer than `core_m` to the channel's axis.
+struct ChannelL1 {
+  double all = 0.0, core = 0.0;
+};
+ChannelL1 channel_l1(const nlohmann::json& c, const std::string& name, double core_m) {
+  const auto dir = scratch(name);
+  const auto r = run_case_json(c, dir, 2);
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  const hid_t f = H5Fopen((dir / "out" / "result.h5").c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  if (f < 0) return {1e9, 1e9};
+  const auto x = read_2d(f, "/frames/gas/x_m"), rho = read_2d(f, "/frames/gas/density_kg_per_m3");
+  const auto y = read_2d(f, "/frames/gas/y_m");
+  const auto t = read_all(f, "/frames/gas/time_s");
+  H5Fclose(f);
+  const std::size_t n = x.size() / t.size(), last = x.size() - n;
+  const rb::sph::exact::RiemannSolution ex({1.0, 0.0, 1.0}, {0.125, 0.0, 0.1}, 1.4);
+  double sum = 0.0, sum_core = 0.0;
+  std::size_t used = 0, used_core = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double xi = x[last + i];
+    if (std::abs(xi) > 0.4) continue;
+    const double e = std::abs(rho[last + i] - ex.sample(xi / t.back()).rho);
+    sum += e;
+    ++used;
+    if (std::abs(y[last + i]) < core_m) {
+      sum_core += e;
+      ++used_core;
+    }
+  }
+  return {sum / static_cast<double>(used), sum_core / static_cast<double>(used_core)};
+}
+}  // namespace
+
+TEST(CouplingChannel, SodBetweenRowsOfDisksBoundsTheWallsError) {
+  // How much error the wall treatment adds: Sod's tube closed across by rows of disks against
+  // the same gas as an infinite slab. The goal is an L1 of the density within 1.5 times the
+  // slab's; it is not met. Measured: 11.8 times over all particles, 4.85 times over those
+  // farther than 2 h from the walls (0.0634 and 0.0261 against 0.00536 and 0.00539). The gas
+  // knows nothing of the solid: next to it a particle's support is half empty, so it sums a low
+  // density (and pressure), and the disturbance spreads into the channel as the shock passes.
+  // Boundary particles inside the solid (Adami, Hu & Adams 2012) would fill the support. This
+  // bounds the present error against regressions; it does not verify the goal.
+  const ChannelL1 slab = channel_l1(channel(false), "channel-slab", 0.026);
+  const ChannelL1 walls = channel_l1(channel(true), "channel-disks", 0.026);
+  std::printf("Sod at 200 along the tube, t = 0.15 s: L1(rho) %.4g as a slab, %.4g between disks "
+              "(%.2f times); farther than 2 h from the walls %.4g and %.4g (%.2f times)\n",
+              slab.all, walls.all, walls.all / slab.all, slab.core, walls.core,
+              walls.core / slab.core);
+  EXPECT_LT(walls.core, 6.0 * slab.core);
+  EXPECT_LT(walls.all, 14.0 * slab.all);
+  EXPECT_LT(slab.all, 0.008);  // the slab itself is Sod at 200 along the tube
 }
