@@ -5,64 +5,50 @@
 #include <string>
 #include <vector>
 
-#include "support/cli.hpp"
+#include "support/bad_input.hpp"
 
 using namespace rb::test;
 
 namespace {
 
-struct BadLab {
-  std::string name;
-  std::string case_file;
-  std::vector<std::string> sets;
-  std::string expect;
-};
-
-class CalibBadInput : public ::testing::TestWithParam<BadLab> {};
+class CalibBadInput : public ::testing::TestWithParam<BadCase> {};
 
 }  // namespace
 
-TEST_P(CalibBadInput, ExitsWithCode2AndNamesTheKey) {
-  const auto& bc = GetParam();
-  std::string args = "check " + source_path(bc.case_file);
-  for (const auto& s : bc.sets) args += " --set '" + s + "'";
-  const auto r = run_cli(args);
-  EXPECT_EQ(r.exit_code, 2) << r.output;
-  EXPECT_NE(r.output.find(bc.expect), std::string::npos) << "message was: " << r.output;
-}
+TEST_P(CalibBadInput, ExitsWithCode2AndNamesTheKey) { expect_refused(GetParam()); }
 
 INSTANTIATE_TEST_SUITE_P(
     Cases, CalibBadInput,
     ::testing::Values(
-        BadLab{"uniaxial_on_a_disc",
+        BadCase{"uniaxial_on_a_disc",
                "configs/calib-brazil-small.json",
                {"modules.dem.lab_test.kind=uniaxial"},
                "modules.dem.lab_test.kind: a uniaxial test needs a rectangular specimen"},
-        BadLab{"brazilian_on_a_rectangle",
+        BadCase{"brazilian_on_a_rectangle",
                "configs/calib-ucs-small.json",
                {"modules.dem.lab_test.kind=brazilian"},
                "modules.dem.lab_test.kind: a Brazilian test needs a disc specimen"},
-        BadLab{"negative_rate",
+        BadCase{"negative_rate",
                "configs/calib-ucs-small.json",
                {"modules.dem.lab_test.strain_rate_per_s=-1"},
                "modules.dem.lab_test.strain_rate_per_s: must be > 0, got -1"},
-        BadLab{"stop_fraction",
+        BadCase{"stop_fraction",
                "configs/calib-ucs-small.json",
                {"modules.dem.lab_test.stop_below_fraction_of_peak=1.5"},
                "modules.dem.lab_test.stop_below_fraction_of_peak: must be in (0, 1)"},
-        BadLab{"unknown_lab_key",
+        BadCase{"unknown_lab_key",
                "configs/calib-ucs-small.json",
                {"modules.dem.lab_test.platen_speed_m_per_s=0.1"},
                "modules.dem.lab_test.platen_speed_m_per_s: unknown key"},
-        BadLab{"wall_inside",
+        BadCase{"wall_inside",
                "configs/calib-ucs-small.json",
                {"modules.dem.walls=[{\"from_m\":[-0.05,0],\"to_m\":[0.05,0]}]"},
                "modules.dem.walls[0]: wall \"wall0\" overlaps disk"},
-        BadLab{"wall_zero_length",
+        BadCase{"wall_zero_length",
                "configs/calib-ucs-small.json",
                {"modules.dem.walls=[{\"from_m\":[0,0.05],\"to_m\":[0,0.05]}]"},
                "modules.dem.walls[0].to_m: must differ from from_m"},
-        BadLab{"missing_include",
+        BadCase{"missing_include",
                "configs/calib-ucs-small.json",
                {"modules.dem.contact={\"include\":\"no-such-material.json\"}"},
                "modules.dem.contact.include: cannot open"}),

@@ -4,17 +4,11 @@
 #include <string>
 #include <vector>
 
-#include "support/cli.hpp"
+#include "support/bad_input.hpp"
 
 using namespace rb::test;
 
 namespace {
-
-struct BadCase {
-  std::string name;
-  std::vector<std::string> sets;  // overrides applied to the small blast case
-  std::string expect;             // text the message must contain
-};
 
 const std::string kCase = "configs/blast-pulse-small.json";
 
@@ -22,48 +16,41 @@ class BadInput : public ::testing::TestWithParam<BadCase> {};
 
 }  // namespace
 
-TEST_P(BadInput, ExitsWithCode2AndNamesTheKey) {
-  const auto& bc = GetParam();
-  std::string args = "check " + source_path(kCase);
-  for (const auto& s : bc.sets) args += " --set '" + s + "'";
-  const auto r = run_cli(args);
-  EXPECT_EQ(r.exit_code, 2) << r.output;
-  EXPECT_NE(r.output.find(bc.expect), std::string::npos) << "message was: " << r.output;
-}
+TEST_P(BadInput, ExitsWithCode2AndNamesTheKey) { expect_refused(GetParam()); }
 
 INSTANTIATE_TEST_SUITE_P(
     Cases, BadInput,
     ::testing::Values(
-        BadCase{"unknown_key", {"modules.dem.contact.kn=1"}, "modules.dem.contact.kn: unknown key"},
-        BadCase{"wrong_unit",
+        BadCase{"unknown_key", kCase, {"modules.dem.contact.kn=1"}, "modules.dem.contact.kn: unknown key"},
+        BadCase{"wrong_unit", kCase,
                 {"modules.dem.specimen.diameter_mm=144"},
                 "did you mean \"diameter_m\""},
-        BadCase{"missing_key", {"modules.dem.contact={\"kn_pa\":6.2e10}"},
+        BadCase{"missing_key", kCase, {"modules.dem.contact={\"kn_pa\":6.2e10}"},
                 "modules.dem.contact.ks_pa: missing required key"},
-        BadCase{"negative_strength",
+        BadCase{"negative_strength", kCase,
                 {"modules.dem.contact.normal_bond_n_per_m=-10500"},
                 "modules.dem.contact.normal_bond_n_per_m: must be > 0, got -10500"},
-        BadCase{"wrong_type", {"modules.dem.density_kg_per_m3=\"heavy\""},
+        BadCase{"wrong_type", kCase, {"modules.dem.density_kg_per_m3=\"heavy\""},
                 "modules.dem.density_kg_per_m3: must be a number"},
-        BadCase{"borehole_too_big",
+        BadCase{"borehole_too_big", kCase,
                 {"modules.dem.specimen.borehole_diameter_m=0.2"},
                 "modules.dem.specimen.borehole_diameter_m: must be smaller than diameter_m"},
-        BadCase{"radii_swapped",
+        BadCase{"radii_swapped", kCase,
                 {"modules.dem.specimen.radius_max_m=0.0001"},
                 "modules.dem.specimen.radius_max_m: must be >= radius_min_m"},
-        BadCase{"unstable_step", {"time.dt_s=1e-6"}, "time.dt_s: 1e-06 s exceeds the critical step"},
-        BadCase{"bad_dt_word", {"time.dt_s=\"fast\""}, "time.dt_s: must be \"auto\""},
-        BadCase{"unknown_module", {"modules.gas={}"}, "modules.gas: unknown module"},
-        BadCase{"overlapping_disks",
+        BadCase{"unstable_step", kCase, {"time.dt_s=1e-6"}, "time.dt_s: 1e-06 s exceeds the critical step"},
+        BadCase{"bad_dt_word", kCase, {"time.dt_s=\"fast\""}, "time.dt_s: must be \"auto\""},
+        BadCase{"unknown_module", kCase, {"modules.gas={}"}, "modules.gas: unknown module"},
+        BadCase{"overlapping_disks", kCase,
                 {"modules.dem.specimen={\"shape\":\"list\",\"disks\":[[0,0,0.001],[0.0015,0,0.001]]}",
                  "modules.dem.loading={}"},
                 "modules.dem.specimen.disks: disks 0 and 1 overlap"},
-        BadCase{"empty_region",
+        BadCase{"empty_region", kCase,
                 {"modules.dem.loading={\"initial_velocity\":[{\"region\":{\"shape\":\"annulus\","
                  "\"center_m\":[1,1],\"outer_radius_m\":0.001},\"velocity_m_per_s\":[1,0]}]}"},
                 "modules.dem.loading.initial_velocity[0].region: selects no disk"},
-        BadCase{"missing_time", {"time={}"}, "time.end_s: missing required key"},
-        BadCase{"bad_override", {"novalue"}, "expected key.path=value"}),
+        BadCase{"missing_time", kCase, {"time={}"}, "time.end_s: missing required key"},
+        BadCase{"bad_override", kCase, {"novalue"}, "expected key.path=value"}),
     [](const auto& info) { return info.param.name; });
 
 TEST(BadInputFiles, MissingFileAndBrokenJson) {

@@ -4,33 +4,15 @@
 #include <string>
 #include <vector>
 
-#include "support/cli.hpp"
+#include "support/bad_input.hpp"
 
 using namespace rb::test;
 
 namespace {
-
-struct BadCase {
-  std::string name;
-  std::string config;
-  std::vector<std::string> sets;
-  std::string expect;
-};
-
-void PrintTo(const BadCase& c, std::ostream* os) { *os << c.name; }
-
 class SphBadInput : public ::testing::TestWithParam<BadCase> {};
-
 }  // namespace
 
-TEST_P(SphBadInput, ExitsWithCode2AndNamesTheKey) {
-  const auto& bc = GetParam();
-  std::string args = "check " + source_path(bc.config);
-  for (const auto& s : bc.sets) args += " --set '" + s + "'";
-  const auto r = run_cli(args);
-  EXPECT_EQ(r.exit_code, 2) << r.output;
-  EXPECT_NE(r.output.find(bc.expect), std::string::npos) << "message was: " << r.output;
-}
+TEST_P(SphBadInput, ExitsWithCode2AndNamesTheKey) { expect_refused(GetParam()); }
 
 INSTANTIATE_TEST_SUITE_P(
     Cases, SphBadInput,
