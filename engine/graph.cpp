@@ -1,5 +1,8 @@
 #include "engine/graph.hpp"
 
+#include "engine/fields.hpp"
+
+#include <algorithm>
 #include <map>
 #include <set>
 #include <sstream>
@@ -49,8 +52,25 @@ bool StepGraph::has_tasks(Level level) const {
   return false;
 }
 
-void StepGraph::build() {
+void StepGraph::build(const FieldCatalog* catalog) {
   using namespace tbb::flow;
+  // The fields each task's names stand for.
+  struct Touch {
+    std::vector<std::string> reads, writes, accumulates;
+  };
+  std::vector<Touch> touch(tasks_.size());
+  for (std::size_t k = 0; k < tasks_.size(); ++k) {
+    auto expand = [&](const std::vector<std::string>& names) {
+      if (!catalog) return names;
+      std::vector<std::string> out;
+      for (const auto& n : names)
+        for (auto& f : catalog->resolve(n, tasks_[k].name)) out.push_back(std::move(f));
+      std::sort(out.begin(), out.end());
+      out.erase(std::unique(out.begin(), out.end()), out.end());
+      return out;
+    };
+    touch[k] = {expand(tasks_[k].reads), expand(tasks_[k].writes), expand(tasks_[k].accumulates)};
+  }
   impl_ = std::make_unique<Impl>();
   for (int lv = 0; lv < kLevelCount; ++lv) {
     auto& L = impl_->level[lv];
@@ -68,28 +88,28 @@ void StepGraph::build() {
                std::string(stage_name(tasks_[k].stage));
       };
       for (auto k : group) {
-        for (const auto& w : tasks_[k].writes) {
+        for (const auto& w : touch[k].writes) {
           if (writer.count(w))
             throw std::logic_error("two tasks of the " + where(k) + " write " + w + ": " +
                                    tasks_[writer[w]].name + " and " + tasks_[k].name);
           writer[w] = k;
         }
-        for (const auto& a : tasks_[k].accumulates) accumulator.emplace(a, k);
+        for (const auto& a : touch[k].accumulates) accumulator.emplace(a, k);
       }
       for (auto k : group) {
-        for (const auto& a : tasks_[k].accumulates)
+        for (const auto& a : touch[k].accumulates)
           if (writer.count(a))
             throw std::logic_error("in the " + where(k) + " " + tasks_[writer[a]].name +
                                    " writes " + a + " while " + tasks_[k].name +
                                    " accumulates into it");
-        for (const auto& r : tasks_[k].reads) {
+        for (const auto& r : touch[k].reads) {
           auto w = writer.find(r);
           if (w != writer.end() && w->second != k)
             throw std::logic_error("in the " + where(k) + " " + tasks_[k].name + " reads " + r +
                                    " while " + tasks_[w->second].name + " writes it");
           for (auto j : group)
             if (j != k)
-              for (const auto& a : tasks_[j].accumulates)
+              for (const auto& a : touch[j].accumulates)
                 if (a == r)
                   throw std::logic_error("in the " + where(k) + " " + tasks_[k].name +
                                          " reads " + r + " while " + tasks_[j].name +
@@ -117,7 +137,7 @@ void StepGraph::build() {
       std::map<std::string, std::size_t> last_acc;
       for (auto k : group) {
         std::set<std::size_t> after;
-        for (const auto& a : tasks_[k].accumulates) {
+        for (const auto& a : touch[k].accumulates) {
           auto it = last_acc.find(a);
           if (it != last_acc.end()) after.insert(it->second);
           last_acc[a] = k;

@@ -16,6 +16,8 @@
 
 namespace rb {
 
+class FieldCatalog;
+
 enum class Stage : int {
   kPredict,      // drift (positions from velocities)
   kConstrain,    // what acts on the drift just taken: collisions, reflections
@@ -80,7 +82,9 @@ class StepGraph {
            std::vector<std::string> writes, std::function<void(const StepContext&)> run,
            std::vector<std::string> accumulates = {});
   /// Builds the flow graphs; throws std::logic_error on a conflict inside a stage of a level.
-  void build();
+  /// With a catalog, every declared name must be a store field, a field group or a module's
+  /// resource (engine/fields.hpp), and conflicts are checked on the fields names stand for.
+  void build(const FieldCatalog* catalog = nullptr);
   /// Runs one (sub)step of a level: each of its tasks once, stages in order. Exceptions of tasks
   /// surface here.
   void run(Level level, const StepContext& ctx);

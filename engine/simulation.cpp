@@ -13,6 +13,7 @@
 #include <spdlog/spdlog.h>
 
 #include "engine/errors.hpp"
+#include "engine/fields.hpp"
 #include "engine/output.hpp"
 
 namespace rb {
@@ -125,7 +126,10 @@ Simulation::Simulation(CaseReader& reader, const ModuleRegistry& registry)
 
   for (auto& m : modules_) m->set_dt_s(time_.dt_s);
   for (auto& m : modules_) m->attach(graph_);
-  graph_.build();
+  std::vector<std::string> names;
+  for (const auto& m : modules_) names.emplace_back(m->name());
+  const FieldCatalog catalog(scene_, names);
+  graph_.build(&catalog);
   has_fast_ = graph_.has_tasks(Level::kFast);
 }
 

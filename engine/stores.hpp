@@ -161,6 +161,7 @@ struct FemElementStore {
     v("hg_qx", hg_qx); v("hg_qy", hg_qy); v("mass", mass);
     v("e_stress_work", e_stress_work); v("e_plastic", e_plastic); v("e_hourglass", e_hourglass);
     v("e_viscous", e_viscous); v("q_bulk", q_bulk); v("ev_rate", ev_rate);
+    v("force", force); v("dt_stable", dt_stable); v("flags", flags);
   }
 };
 

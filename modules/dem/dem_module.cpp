@@ -827,12 +827,12 @@ void DemModule::attach(StepGraph& g) {
   g.add(Stage::kForces, "dem.loads", {}, {"disks.external_force"},
         [this](const StepContext& c) { external_loads(c.t_s + dt_s_); });
   if (!walls_.empty())
-    g.add(Stage::kForces, "dem.walls", {"disks.position", "disks.velocity"}, {"walls.forces"},
+    g.add(Stage::kForces, "dem.walls", {"disks.position", "disks.velocity"}, {"dem.walls_forces"},
           [this](const StepContext& c) { walls_.compute(disks_, c.t_s + dt_s_, dt_s_); });
-  g.add(Stage::kGather, "dem.gather", {"contacts.forces", "walls.forces", "disks.coupling_force"},
+  g.add(Stage::kGather, "dem.gather", {"contacts.forces", "dem.walls_forces", "disks.coupling_force"},
         {"disks.force"},
         [this](const StepContext&) { gather(); });
-  g.add(Stage::kIntegrate, "dem.kick", {"disks.force", "disks.external_force"},
+  g.add(Stage::kIntegrate, "dem.kick", {"disks.force", "disks.external_force", "disks.coupling_force"},
         {"disks.velocity"}, [this](const StepContext& c) { finish_step(c.t_s + dt_s_); });
   g.add(Stage::kDiagnostics, "dem.cracks_health", {"contacts.forces", "disks.velocity"},
         {"dem.crack_log"}, [this](const StepContext& c) {
@@ -840,7 +840,7 @@ void DemModule::attach(StepGraph& g) {
           if (c.step % 32 == 0) check_health(c.t_s + dt_s_);
         });
   if (lab_)
-    g.add(Stage::kOutput, "dem.lab_test", {"disks.position", "walls.forces", "dem.crack_log"},
+    g.add(Stage::kOutput, "dem.lab_test", {"disks.position", "dem.walls_forces", "dem.crack_log"},
           {"dem.lab_curve"}, [this](const StepContext& c) {
             lab_->record(disks_, scene_.disk_order_epoch, walls_, c.t_s + dt_s_, dt_s_,
                          tensile_cracks_, shear_cracks_);

@@ -448,16 +448,17 @@ void SphModule::attach(StepGraph& g) {
   // The fast level: one gas step per substep, the substep's length from the engine (the
   // gas's own stable step, bounded by any other fast module, landing on the engine step).
   g.add(Level::kFast, Stage::kPredict, "sph.predict", {"gas.acceleration", "gas.velocity"},
-        {"gas.position", "gas.velocity", "gas.energy", "gas.external_force"},
+        {"gas.position", "gas.velocity", "gas.energy", "gas.external_force", "gas.external_impulse"},
         [this](const StepContext& c) { predict_substep(c); });
-  g.add(Level::kFast, Stage::kGrid, "sph.neighbours", {"gas.position"}, {"gas.neighbours"},
+  g.add(Level::kFast, Stage::kGrid, "sph.neighbours", {"gas.position"}, {"sph.neighbours"},
         [this](const StepContext&) { solver_->update_neighbours(); });
   g.add(Level::kFast, Stage::kForces, "sph.density_and_forces",
-        {"gas.position", "gas.velocity", "gas.energy", "gas.neighbours"},
+        {"gas.position", "gas.velocity", "gas.energy", "sph.neighbours"},
         {"gas.density", "gas.acceleration", "gas.energy_rate"},
         [this](const StepContext&) { solver_->compute_forces(); });
   g.add(Level::kFast, Stage::kIntegrate, "sph.integrate",
-        {"gas.acceleration", "gas.energy_rate", "gas.external_force"}, {"gas.velocity", "gas.energy"},
+        {"gas.acceleration", "gas.energy_rate", "gas.external_force", "gas.external_impulse"},
+        {"gas.velocity", "gas.energy"},
         [this](const StepContext&) { integrate_substep(); });
   g.add(Level::kFast, Stage::kDiagnostics, "sph.health", {"gas.density", "gas.energy"}, {},
         [this](const StepContext&) { check_health(); });

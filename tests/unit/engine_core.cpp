@@ -8,6 +8,7 @@
 #include <random>
 
 #include "engine/case.hpp"
+#include "engine/fields.hpp"
 #include "engine/graph.hpp"
 #include "engine/grid.hpp"
 #include "engine/parallel.hpp"
@@ -254,6 +255,39 @@ TEST(StepGraph, LevelsRunApartAndAccessIsChecked) {
   for (int rep = 0; rep < 20; ++rep) acc.run(c);
   ASSERT_EQ(order.size(), 80u);
   for (std::size_t k = 0; k < order.size(); ++k) EXPECT_EQ(order[k], static_cast<int>(k % 4));
+}
+
+TEST(StepGraph, NamesAreCheckedAgainstTheStoresFields) {
+  // Against the catalog of a scene's stores: a field, a group and a module's resource resolve;
+  // a typo is refused at build, naming the task; a group and one of its fields conflict.
+  Scene scene;
+  const FieldCatalog catalog(scene, {"dem"});
+  EXPECT_EQ(catalog.resolve("disks.fx_cpl", "t"), std::vector<std::string>{"disks.fx_cpl"});
+  EXPECT_EQ(catalog.resolve("disks.position", "t"),
+            (std::vector<std::string>{"disks.x", "disks.y", "disks.theta"}));
+  EXPECT_EQ(catalog.resolve("dem.crack_log", "t"), std::vector<std::string>{"dem.crack_log"});
+  auto nop = [](const StepContext&) {};
+  StepGraph typo;
+  typo.add(Stage::kForces, "dem.forces", {"disks.postion"}, {"contacts.forces"}, nop);
+  try {
+    typo.build(&catalog);
+    ADD_FAILURE() << "a misspelt field was accepted";
+  } catch (const std::logic_error& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("task dem.forces declares disks.postion"), std::string::npos) << m;
+    EXPECT_NE(m.find("disks.position"), std::string::npos) << m;  // what the store offers
+  }
+  StepGraph foreign;  // a resource of a module the case lacks
+  foreign.add(Stage::kForces, "x", {"fem.mesh"}, {}, nop);
+  EXPECT_THROW(foreign.build(&catalog), std::logic_error);
+  StepGraph overlap;  // one task writes the group, another reads one of its fields
+  overlap.add(Stage::kPredict, "a", {}, {"disks.position"}, nop);
+  overlap.add(Stage::kPredict, "b", {"disks.x"}, {}, nop);
+  EXPECT_THROW(overlap.build(&catalog), std::logic_error);
+  StepGraph fine;
+  fine.add(Stage::kPredict, "a", {}, {"disks.position"}, nop);
+  fine.add(Stage::kPredict, "b", {"disks.vx"}, {}, nop);
+  EXPECT_NO_THROW(fine.build(&catalog));
 }
 
 TEST(StepGraph, TaskExceptionsSurfaceAtRun) {
