@@ -14,7 +14,7 @@
 
 #include "engine/errors.hpp"
 #include "engine/simulation.hpp"
-#include "modules/dem/calibrate.hpp"
+#include "apps/drivers/calibrate.hpp"
 #include "modules/registry.hpp"
 
 int main(int argc, char** argv) {

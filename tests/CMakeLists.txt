@@ -17,7 +17,7 @@ foreach(category unit physics determinism input output)
     file(GLOB _group CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${category}/${_prefix}_*.cpp)
     set(_exe test_${category}_${_prefix})
     add_executable(${_exe} ${_group})
-    target_link_libraries(${_exe} PRIVATE rockblast_all GTest::gtest_main)
+    target_link_libraries(${_exe} PRIVATE rockblast_drivers GTest::gtest_main)
     target_include_directories(${_exe} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
     target_compile_definitions(${_exe} PRIVATE
       ROCKBLAST_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

@@ -1,4 +1,4 @@
-// The calibration loop (modules/dem/calibrate.hpp) on the small laboratory cases: targets made
+// The calibration loop (apps/drivers/calibrate.hpp) on the small laboratory cases: targets made
 // by the model itself at known micro-parameters must be met within 3 % from the paper's 1x
 // start, in a few iterations, and the material block it writes must be usable by a case.
 #include <gtest/gtest.h>
@@ -6,7 +6,7 @@
 
 #include <cmath>
 
-#include "modules/dem/calibrate.hpp"
+#include "apps/drivers/calibrate.hpp"
 #include "support/cli.hpp"
 #include "support/sim.hpp"
 

@@ -1,4 +1,4 @@
-#include "modules/dem/calibrate.hpp"
+#include "apps/drivers/calibrate.hpp"
 
 #include <algorithm>
 #include <array>
