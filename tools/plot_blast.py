@@ -38,7 +38,8 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("out_dir")
     ap.add_argument("--times-us", type=float, nargs="*", default=None,
-                    help="times of the crack maps in microseconds (default: 3 spread over the run)")
+                    help="times of the crack maps in microseconds (default: 20, 40, 100 and the end, "
+                         "or 3 spread over a run shorter than 100 us)")
     ap.add_argument("--gas-times-us", type=float, nargs="*", default=None,
                     help="times of the gas pictures in microseconds (default: 240 and 480, or the "
                          "middle and the end of a shorter run)")
@@ -63,7 +64,13 @@ def main():
         t_us = S["time_s"] * 1e6
         extent = np.max(np.hypot(x0, y0) + radius)
         end_us = t_us[-1]
-        times = a.times_us if a.times_us else [end_us * q for q in (0.15, 0.45, 1.0)]
+        # Default maps: the shock out (20 µs), back (40 µs), and later, as the paper's Figs. 6, 8.
+        if a.times_us:
+            times = a.times_us
+        elif end_us >= 100.0:
+            times = [20.0, 40.0, 100.0, end_us]
+        else:
+            times = [end_us * q for q in (0.15, 0.45, 1.0)]
 
         # Crack maps.
         fig, axes = plt.subplots(1, len(times), figsize=(5 * len(times), 5.4), squeeze=False)
