@@ -149,6 +149,12 @@ void Simulation::run_fast_level(double t_s, double dt_s, std::int64_t step) {
     double crit = std::numeric_limits<double>::infinity();
     for (const auto& m : modules_)
       if (m->level() == Level::kFast) crit = std::min(crit, m->critical_dt_s());
+    if (!(crit > 0.0)) {
+      std::ostringstream os;
+      os << "the fast modules' stable step is " << crit << " s at t = " << fast_t_s_
+         << " s: a fast module has lost its stable step (a NaN or a collapse)";
+      throw NumericalStop(os.str());
+    }
     const bool last = left <= crit * (1.0 + 1e-12);
     const double d = last ? left : (left < 2.0 * crit ? 0.5 * left : crit);
     graph_.run(Level::kFast, {fast_t_s_, d, step, k, last, Level::kFast, t_s, dt_s});

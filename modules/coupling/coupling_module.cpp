@@ -1,6 +1,7 @@
 #include "modules/coupling/coupling_module.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -17,8 +18,13 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 /// contact: the run stops (numerical stop) rather than go on with gas inside the rock.
 constexpr double kDeepPenetration = 0.5;
 
-/// Sweeps over a particle's pairs for an impulsive law (CouplingModule::gas_disk_forces).
+/// Sweeps over a particle's pairs for a law that moves it out of the disks
+/// (CouplingModule::gas_disk_forces).
 constexpr int kSweeps = 32;
+
+/// Pairs per particle whose disks' recoil a sweep tracks (beyond, a disk is taken as held; a
+/// particle has at most a handful of disks within reach).
+constexpr std::uint32_t kRecoilPairs = 32;
 
 }  // namespace
 
@@ -93,6 +99,13 @@ CouplingModule::CouplingModule(const CaseNode& node, Scene& scene) : scene_(scen
       gd->fail("law", os.str());
     }
   }
+  // The rock's local damping is built from each disk's whole force, the gas's impulse
+  // included: it would take part of the impulse, and momentum would no longer balance.
+  if (const auto it = scene_.published.find("dem.local_damping");
+      it != scene_.published.end() && it->second > 0.0)
+    gd->fail("law", "the rock's local_damping (" + std::to_string(it->second) +
+                        ") would take part of the gas's impulse on the disks; set "
+                        "modules.dem.local_damping to 0 in a case with gas");
   scene_.disks_coupled = true;
   const std::size_t n = d.size();
   jx_.assign(n, 0.0);
@@ -235,6 +248,7 @@ void CouplingModule::gas_disk_forces(const StepContext& c) {
   const std::size_t np = pg_.size();
   const double dt = c.dt_s;
   const bool impulsive = law_is_impulsive(law_);
+  const bool projects = std::visit([](const auto& law) { return law.projects; }, law_);
   // Per gas particle: its pairs' forces, its row summed in pair order. An impulsive law acts
   // on the drift just taken (CouplingModule, header): the approach is that of the half-step
   // velocity v* - a dt/2 the particle drifted with, and the impulse changes the predicted
@@ -253,12 +267,15 @@ void CouplingModule::gas_disk_forces(const StepContext& c) {
       for (std::uint32_t p = first[i]; p < first[i + 1]; ++p) {
         fpx_[p] = fpy_[p] = energy_[p] = delta_[p] = 0.0;
       }
-      // An impulsive law sweeps the pairs again while a correction pushed the particle into a
-      // disk it had already left behind (at most kSweeps times); a smooth force once.
-      for (int sweep = 0; sweep < (impulsive ? kSweeps : 1); ++sweep) {
-        bool moved = false;
+      // A law that moves the particle out of the disks (restitution) sweeps its pairs again
+      // while a correction pushed it into a disk it had already left (at most kSweeps times);
+      // the others take each pair once. A disk met again in a later sweep moves with the
+      // recoil of this particle's impulses so far (the store keeps the slow step's velocity).
+      std::array<double, kRecoilPairs> rvx{}, rvy{};
+      for (int sweep = 0; sweep < (projects ? kSweeps : 1); ++sweep) {
+        bool acted = false;
         for (std::uint32_t p = first[i]; p < first[i + 1]; ++p) {
-          const std::uint32_t k = pd_[p];
+          const std::uint32_t k = pd_[p], q = p - first[i];
           const double xk = d.x[k] + d.vx[k] * s, yk = d.y[k] + d.vy[k] * s;
           const double dx = xi - xk, dy = yi - yk;
           const double dist = std::sqrt(dx * dx + dy * dy);
@@ -266,10 +283,19 @@ void CouplingModule::gas_disk_forces(const StepContext& c) {
           if (sweep == 0) delta_[p] = std::max(delta, 0.0);
           if (!(delta > 0.0) || dist == 0.0) continue;
           const double nx = dx / dist, ny = dy / dist;  // out of the disk, towards the gas
+          const bool held = d.prescribed[k] != 0;
+          // The disk's velocity: its half-step velocity of the slow step, plus the recoil of the
+          // impulses it has taken so far in this slow step (from earlier substeps, applied to it
+          // only at the slow step's kick) and from this particle in this substep.
+          double vdx = d.vx[k], vdy = d.vy[k];
+          if (!held) {
+            vdx += jx_[d.id[k]] / d.mass_kg[k] + (q < kRecoilPairs ? rvx[q] : 0.0);
+            vdy += jy_[d.id[k]] / d.mass_kg[k] + (q < kRecoilPairs ? rvy[q] : 0.0);
+          }
           PairState ps;
           ps.delta_m = delta;
-          ps.approach_m_per_s = -((vx - d.vx[k]) * nx + (vy - d.vy[k]) * ny);
-          ps.inv_mass_sum = 1.0 / g.m[i] + (d.prescribed[k] ? 0.0 : 1.0 / d.mass_kg[k]);
+          ps.approach_m_per_s = -((vx - vdx) * nx + (vy - vdy) * ny);
+          ps.inv_mass_sum = 1.0 / g.m[i] + (held ? 0.0 : 1.0 / d.mass_kg[k]);
           ps.dt_s = dt;
           const double fn = std::visit([&](const auto& law) { return law.normal_force(ps); }, law_);
           fpx_[p] += fn * nx;
@@ -278,18 +304,30 @@ void CouplingModule::gas_disk_forces(const StepContext& c) {
           fx += fn * nx;
           fy += fn * ny;
           if (!impulsive) continue;
-          vx += fn * nx * dt / g.m[i];
-          vy += fn * ny * dt / g.m[i];
-          // Out of the disk: by the law's separation while the impact acts, else to the
-          // surface (a particle that entered while moving out, pushed by a neighbouring disk).
-          const double sep =
-              fn > 0.0 ? std::visit([&](const auto& law) { return law.separation(delta); }, law_) : 0.0;
-          const double out = std::max(sep, delta) / (g.m[i] * ps.inv_mass_sum);
-          xi += out * nx;
-          yi += out * ny;
-          moved = true;
+          if (fn > 0.0) {
+            const double j = fn * dt;
+            vx += j * nx / g.m[i];
+            vy += j * ny / g.m[i];
+            if (!held && q < kRecoilPairs) {
+              rvx[q] -= j * nx / d.mass_kg[k];
+              rvy[q] -= j * ny / d.mass_kg[k];
+            }
+            acted = true;
+          }
+          if (projects) {
+            // Out of the disk: by the law's separation while the impact acts, else to the
+            // surface (a particle that entered while moving out, pushed by a neighbouring
+            // disk). The particle takes all of it: the disk is 10^3 times heavier and its
+            // position is the rock's.
+            const double sep =
+                fn > 0.0 ? std::visit([&](const auto& law) { return law.separation(delta); }, law_) : 0.0;
+            const double out = std::max(sep, delta);
+            xi += out * nx;
+            yi += out * ny;
+            acted = true;
+          }
         }
-        if (!moved) break;
+        if (!acted) break;
       }
       if (impulsive) {
         if (xi != g.x[i] || yi != g.y[i]) {

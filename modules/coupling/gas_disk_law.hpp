@@ -33,6 +33,12 @@ struct PaperLaw {
   /// Acts within the step it is computed in (an impulse fn dt), so that Eq. 7 does stop the
   /// approach in that step: see CouplingModule.
   static constexpr bool impulsive = true;
+  /// After the impulse the particle is put back on the disk's surface: the penetration Eq. 8's
+  /// spring would push out over the next steps is removed at once, so the spring holds no
+  /// energy between steps. Left to the spring alone (positions untouched), the max() of Eq. 9
+  /// with the gas's varying step gained the gas 49 % of its energy in 10 us in the rigid
+  /// borehole (measured), the penetration reaching 9 % of a disk radius.
+  static constexpr bool projects = true;
   double kn_pa = 0.0;
   double normal_force(const PairState& p) const {
     if (p.delta_m <= 0.0) return 0.0;
@@ -40,11 +46,9 @@ struct PaperLaw {
     const double fn2 = kn_pa * p.delta_m;
     return std::max(fn1, fn2);
   }
-  /// The energy the spring part holds (what it gives back as the pair separates).
-  double energy(double delta_m) const { return delta_m > 0.0 ? 0.5 * kn_pa * delta_m * delta_m : 0.0; }
+  double energy(double) const { return 0.0; }
   double stiffness_bound() const { return kn_pa; }
-  /// Positions are left as they are: the spring pushes the particle out.
-  double separation(double) const { return 0.0; }
+  double separation(double delta_m) const { return delta_m; }
 };
 
 /// A linear penalty spring, Eq. 8 alone: conservative.
@@ -52,6 +56,7 @@ struct PenaltyLaw {
   static constexpr std::string_view name = "penalty";
   /// A smooth force, integrated by the gas's kick-drift-kick scheme like its own forces.
   static constexpr bool impulsive = false;
+  static constexpr bool projects = false;
   double kn_pa = 0.0;
   double normal_force(const PairState& p) const {
     return p.delta_m > 0.0 ? kn_pa * p.delta_m : 0.0;
@@ -71,6 +76,8 @@ struct PenaltyLaw {
 struct RestitutionLaw {
   static constexpr std::string_view name = "elastic";
   static constexpr bool impulsive = true;
+  /// Moves the particle back out of the disk (separation).
+  static constexpr bool projects = true;
   double restitution = 1.0;
   double normal_force(const PairState& p) const {
     if (p.delta_m <= 0.0 || p.approach_m_per_s <= 0.0) return 0.0;

@@ -58,6 +58,7 @@ DemModule::DemModule(const CaseNode& node, Scene& scene)
   // For modules built after this one: the rock's normal stiffness is the default stiffness of
   // the gas-disk penalty contact (Lanari & Fakhimi 2015, Sec. 3: Kn = the disks' kn).
   scene_.published["dem.kn_pa"] = materials_[0].kn_pa;
+  scene_.published["dem.local_damping"] = damping_;
   if (auto lt = node.object_opt("lab_test"))
     lab_ = std::make_unique<LabTest>(*lt, disks_, shape_, materials_[0], density_kg_per_m3_, walls_);
 

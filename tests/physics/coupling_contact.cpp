@@ -26,11 +26,11 @@ const nlohmann::json kRock = {{"kn_pa", 6.2e10},
 
 /// One gas particle (a 30 um disc of PETN density, 3.73e-6 kg/m) flying at 1000 m/s along x at
 /// one free disk of radius 0.4 mm (1.34e-3 kg/m), 0.6 mm away.
-nlohmann::json two_bodies(const std::string& law) {
+nlohmann::json two_bodies(const std::string& law, double disk_radius_m = 0.4e-3) {
   nlohmann::json gd = {{"law", law}, {"contact_radius_m", 15e-6}};
   return {{"modules",
            {{"dem",
-             {{"specimen", {{"shape", "list"}, {"disks", {{0.6e-3, 0.0, 0.4e-3}}}}},
+             {{"specimen", {{"shape", "list"}, {"disks", {{0.2e-3 + disk_radius_m, 0.0, disk_radius_m}}}}},
               {"density_kg_per_m3", 2661},
               {"contact", kRock}}},
             {"sph",
@@ -52,8 +52,8 @@ struct TwoBodyEnd {
   double gas_px, disk_px, gas_ke, disk_ke, ke0, px0, dissipated;
 };
 
-TwoBodyEnd run_two_bodies(const std::string& law) {
-  Stepper st(two_bodies(law));
+TwoBodyEnd run_two_bodies(const std::string& law, double disk_radius_m = 0.4e-3) {
+  Stepper st(two_bodies(law, disk_radius_m));
   const GasStore& g = st.sim().scene().gas;
   const DiskStore& d = st.sim().scene().disks;
   TwoBodyEnd r{};
@@ -98,6 +98,24 @@ TEST(CouplingTwoBodies, PaperLawStopsTheApproach) {
   EXPECT_NEAR(r.gas_px + r.disk_px, r.px0, 1e-12 * r.px0);
   EXPECT_LT(r.gas_ke + r.disk_ke, 0.01 * r.ke0);
   EXPECT_NEAR(r.dissipated, r.ke0 - r.gas_ke - r.disk_ke, 1e-6 * r.ke0);
+}
+
+TEST(CouplingTwoBodies, PaperLawIsAPlasticImpactOfTheTwoMasses) {
+  // A disk only 5.6 times heavier than the particle (radius 50 um): Eq. 7's stop, with its
+  // reduced mass, leaves the two moving together at m v0 / (m + M) = 0.1515 v0 and keeps the
+  // share m / (m + M) of the energy (a perfectly plastic impact). Inside the slow step the disk
+  // moves with the recoil of its impulses so far, but stands where the rock's drift puts it
+  // (its velocity changes at the slow kick): the particle, carried on at the common velocity,
+  // is pushed back by Eq. 8 until then, and the disk leaves a little faster (measured: gas
+  // 0.1416 v0, disk 0.1533 v0, energy +0.08 %). The error scales with m / M, about 1/1000 for
+  // the blasts' disks; momentum stays exact.
+  const TwoBodyEnd r = run_two_bodies("paper", 0.05e-3);
+  const double m = 1320 * M_PI * 0.03e-3 * 0.03e-3, M = 2661 * M_PI * 0.05e-3 * 0.05e-3;
+  const double v0 = r.px0 / m;
+  EXPECT_NEAR(r.gas_px + r.disk_px, r.px0, 1e-12 * r.px0);
+  EXPECT_NEAR(r.gas_px / m, m * v0 / (m + M), 0.10 * m * v0 / (m + M));
+  EXPECT_NEAR(r.disk_px / M, m * v0 / (m + M), 0.02 * m * v0 / (m + M));
+  EXPECT_NEAR(r.gas_ke + r.disk_ke, m / (m + M) * r.ke0, 2e-3 * r.ke0);
 }
 
 TEST(CouplingTwoBodies, PenaltyReboundsWithTheIntegratorsError) {
@@ -361,7 +379,9 @@ TEST(CouplingRigidBorehole, WallPressureHistoryFollowsA1DLagrangianReference) {
     std::printf("window %.1f-%.1f us: SPH %.4g GPa, 1D reference %.4g GPa (%+.1f %%)\n",
                 kWindows[q] * 1e6, kWindows[q + 1] * 1e6, w.window_pa[q] * 1e-9, ref_pa[q] * 1e-9,
                 100.0 * (w.window_pa[q] / ref_pa[q] - 1.0));
-    if (q > 0) EXPECT_NEAR(w.window_pa[q], ref_pa[q], tol[q] * ref_pa[q]) << "window " << q;
+    if (q > 0) {
+      EXPECT_NEAR(w.window_pa[q], ref_pa[q], tol[q] * ref_pa[q]) << "window " << q;
+    }
   }
 }
 

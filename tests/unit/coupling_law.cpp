@@ -31,7 +31,8 @@ TEST(GasDiskLaw, PaperTakesTheLargerOfTheStopAndTheSpring) {
   EXPECT_DOUBLE_EQ(law.normal_force(pair(2e-6, 0.0)), 6.2e10 * 2e-6);
   EXPECT_DOUBLE_EQ(law.normal_force(pair(2e-6, -50.0)), 6.2e10 * 2e-6);
   EXPECT_EQ(law.normal_force(pair(-1e-9, 3000.0)), 0.0);  // apart: nothing
-  EXPECT_DOUBLE_EQ(law.energy(2e-6), 0.5 * 6.2e10 * 4e-12);
+  EXPECT_EQ(law.energy(2e-6), 0.0);  // the particle is put back on the surface
+  EXPECT_DOUBLE_EQ(law.separation(2e-6), 2e-6);
 }
 
 TEST(GasDiskLaw, PaperStopsTheApproachInOneStep) {
