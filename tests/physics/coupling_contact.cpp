@@ -307,7 +307,7 @@ TEST(CouplingRigidBorehole, WallPressureFollowsTheGasEnergy) {
   // Once the ringing has settled (5-10 us, about 5 crossings of the borehole at the gas's
   // sound speed), the wall carries the pressure of the gas's internal energy spread over the
   // borehole's area: (gamma - 1) U / (pi R_b^2), U its mean over the window (about 1.49 GPa;
-  // the kinetic energy still ringing is a few per cent). Measured: 5.5 % below it. The wall
+  // the kinetic energy still ringing is a few per cent). Measured: 5.4 % below it. The wall
   // is a ring of disks, not a circle: the gas fills part of the pores between them, and its
   // particles' centres stay a contact radius off the disks, so the gas's own area is not
   // exactly pi R_b^2.
@@ -373,7 +373,7 @@ TEST(CouplingRigidBorehole, WallPressureHistoryFollowsA1DLagrangianReference) {
   const WallPressure w = measure_wall("elastic", 5e-6, 10e-6);
   // Measured, SPH against the reference: 0.3-0.5 us -84.5 % (the strike: SPH's front arrives
   // 0.07 us later, so most of this window is before it), 0.5-1 us +22.7 % (the strike then),
-  // 1-2 us +0.4 %, 2-5 us -6.3 %, 5-10 us -4.8 % (settled). The first window is not checked.
+  // 1-2 us +0.5 %, 2-5 us -6.4 %, 5-10 us -4.6 % (settled). The first window is not checked.
   const std::array<double, 5> tol = {1.0, 0.25, 0.15, 0.10, 0.08};
   for (std::size_t q = 0; q < ref_pa.size(); ++q) {
     std::printf("window %.1f-%.1f us: SPH %.4g GPa, 1D reference %.4g GPa (%+.1f %%)\n",
