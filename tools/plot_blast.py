@@ -111,7 +111,8 @@ def main():
             ax.plot(t_us, gt + gs, "tab:green", label="gas had touched a disk")
             ax.set_xlabel("time (µs)")
             ax.set_ylabel("number of cracks")
-            ax.set_title("shock or gas: was gas on either disk when the bond failed?")
+            ax.set_title("shock or gas: was gas on either disk when the bond failed?", fontsize=10)
+            ax.set_yscale("symlog", linthresh=10.0)  # the gas's cracks are few
             ax.legend()
             ax.grid(alpha=0.3)
         fig.tight_layout()
