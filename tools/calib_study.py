@@ -1,6 +1,6 @@
 #!/usr/bin/python3
 """Validation runs of the rock laboratory (not part of ctest): prints Markdown tables for
-bench/RESULTS.md.
+bench/NOTES.md.
 
     /usr/bin/python3 tools/calib_study.py seeds [--out DIR] [--threads 2] [--seeds 1 2 3]
         calib-ucs and calib-brazil (paper size, paper 1x micro-parameters) on several packing

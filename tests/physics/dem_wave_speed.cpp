@@ -64,7 +64,7 @@ TEST(DemWaveSpeed, PWaveSpeedAgainstTheSpecimensOwnModuli) {
   const double cp = measured_wave_speed(1);
   // The P-wave speed of a 2D medium from its in-plane moduli, sqrt(E/((1 - nu^2) rho_bulk)),
   // with this packing's static E = 47.3 GPa and nu = 0.155 (uniaxial tests, mean of 3 seeds,
-  // bench/RESULTS.md "Calibration") and its bulk density, solid fraction 0.79 x 2661 kg/m^3:
+  // bench/NOTES.md "Calibration") and its bulk density, solid fraction 0.79 x 2661 kg/m^3:
   // 4,800 m/s. The cylindrical front from the borehole arrives with a small lead at half peak,
   // so the band is 5 %. The paper's 3,947.8 m/s (Eqs. 3-5: its E = 40.1 GPa, nu = 0.12 and the
   // disks' density 2661) is printed for comparison; our packing is stiffer (E +18 %) and its

@@ -1,6 +1,6 @@
 // The cylindrical Sedov-Taylor blast against the similarity solution (exact/sedov.hpp, its
 // constant computed from the similarity ODEs), and the paper's PETN charge expanding into
-// vacuum. Coarse resolutions; the 10,000-particle figures are in bench/RESULTS.md.
+// vacuum. Coarse resolutions; the 10,000-particle figures are in bench/NOTES.md.
 #include <gtest/gtest.h>
 
 #include <cmath>

@@ -6,7 +6,7 @@
 // checks the claim that the artificial conductivity helps at contacts: it must remove most of
 // that pressure error and keep the square squarer than the same scheme without it. Bounds are
 // the measured values with the margins stated; the table at 32, 64 and 128 particles per unit
-// length is in bench/RESULTS.md (`bench_sph --table --only square`).
+// length is in bench/NOTES.md (`bench_sph --table --only square`).
 #include <gtest/gtest.h>
 
 #include <cmath>

@@ -3,7 +3,7 @@
 // gas behind it at rest at 16 rho0. A hard case for shock capturing: infinite Mach number, a
 // thirty-fold jump in pressure over the shock within a few h, and gas heated at the axis by the
 // start ("wall heating"). Bounds are the measured values with the margins stated; the table
-// at 2,500, 10,000 and 40,000 particles is in bench/RESULTS.md (`bench_sph --table --only noh`).
+// at 2,500, 10,000 and 40,000 particles is in bench/NOTES.md (`bench_sph --table --only noh`).
 #include <gtest/gtest.h>
 
 #include <cmath>

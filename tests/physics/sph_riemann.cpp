@@ -2,7 +2,7 @@
 // verification problems of the default scheme: Sod and the hard tubes against Toro's exact
 // solver, the cylindrical Sedov blast against the similarity solution (at the 10,000
 // particles, where its goal is L1(rho) <= 0.15) and the PETN charge expanding into vacuum.
-// Bounds are the measured values with the margins stated; bench/RESULTS.md has the comparison
+// Bounds are the measured values with the margins stated; bench/NOTES.md has the comparison
 // with the viscosity scheme.
 #include <gtest/gtest.h>
 

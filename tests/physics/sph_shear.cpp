@@ -8,7 +8,7 @@
 // shear), sampled every 0.05 s. It checks that shear flow keeps growing at the rate linear theory
 // gives as the resolution rises, which it cannot if the viscosity switch leaves the viscosity on in
 // shear or the scheme smooths the layer. Bounds are the measured values with the margins stated;
-// the table at 64, 128 and 256 particles per unit length is in bench/RESULTS.md (`bench_sph
+// the table at 64, 128 and 256 particles per unit length is in bench/NOTES.md (`bench_sph
 // --table --only kh`).
 #include <gtest/gtest.h>
 

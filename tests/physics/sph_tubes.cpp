@@ -1,6 +1,6 @@
 // Shock tubes in a 2D strip against Toro's exact Riemann solver (exact/riemann.hpp). The
 // resolutions are coarse so that the suite stays fast; the resolution study at 720 and 1440
-// particles along the tube is in `bench_sph --table` (bench/RESULTS.md, SPH section).
+// particles along the tube is in `bench_sph --table` (bench/NOTES.md, SPH section).
 #include <gtest/gtest.h>
 
 #include <cmath>

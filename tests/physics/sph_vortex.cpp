@@ -4,7 +4,7 @@
 // switch must leave alpha at its floor throughout the vortex and keep the vortex markedly
 // better than a viscosity that is always on. The Riemann shock capturing, which has no switch,
 // is run beside it. Bounds are the measured values with the margins stated; the table at 32,
-// 64 and 128 particles per unit length is in bench/RESULTS.md (`bench_sph --table --only
+// 64 and 128 particles per unit length is in bench/NOTES.md (`bench_sph --table --only
 // gresho`).
 #include <gtest/gtest.h>
 

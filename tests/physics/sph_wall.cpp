@@ -162,7 +162,7 @@ TEST(SphWall, ChargeInABoxOfWallsKeepsItsEnergy) {
 }
 
 // The same box for 10 us: the gas strikes the walls, rings and settles, 4,900 steps at the
-// Courant number 0.15 that bench/RESULTS.md ("Random trials") suggests for long confined runs.
+// Courant number 0.15 that bench/NOTES.md ("Random trials") suggests for long confined runs.
 // Measured: largest |dE/E| at the legs' ends 1.4e-4, +6.1e-5 at 10 us (at the default 0.3,
 // +2.4e-3 at 10 us in 2,446 steps; at 0.2, +4.1e-4).
 TEST(SphWall, ChargeRingingInABoxForTenMicrosecondsKeepsItsEnergyAtCourant015) {
