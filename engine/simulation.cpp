@@ -195,6 +195,11 @@ nlohmann::json Simulation::describe() const {
   }
   j["estimated_entity_steps"] = entity_steps * static_cast<double>(steps);
   j["estimated_wall_s_2_threads"] = wall_ns * 1e-9 * static_cast<double>(steps);
+  if (has_fast_)
+    j["estimate_note"] =
+        "the fast modules' substeps are counted at their first stable step; an expanding gas's "
+        "step grows, so for a blast this is an upper bound (bench/RESULTS.md has measured "
+        "wall times)";
   j["graph_dot"] = graph_.dot();
   return j;
 }
