@@ -137,21 +137,25 @@ double CouplingModule::disk_drift_bound(double slow_dt_s) {
   // Disks move on straight lines inside the slow step, so their distance from the build
   // position is largest at one end of it.
   const DiskStore& d = scene_.disks;
-  disk_drift_speed_ = std::sqrt(ordered_max(d.size(), [&](std::size_t b, std::size_t e) {
-    double m = 0.0;
-    for (std::size_t k = b; k < e; ++k) m = std::max(m, d.vx[k] * d.vx[k] + d.vy[k] * d.vy[k]);
-    return m;
-  }));
-  const double m2 = ordered_max(d.size(), [&](std::size_t b, std::size_t e) {
-    double m = 0.0;
-    for (std::size_t k = b; k < e; ++k) {
-      const double x0 = d.x[k] - xd_build_[k], y0 = d.y[k] - yd_build_[k];
-      const double x1 = x0 + d.vx[k] * slow_dt_s, y1 = y0 + d.vy[k] * slow_dt_s;
-      m = std::max({m, x0 * x0 + y0 * y0, x1 * x1 + y1 * y1});
-    }
-    return m;
-  });
-  return std::sqrt(m2);
+  struct Largest {
+    double drift2 = 0.0, speed2 = 0.0;
+  };
+  double drift2 = 0.0, speed2 = 0.0;
+  for (const Largest& c : chunk_results(d.size(), [&](std::size_t b, std::size_t e) {
+         Largest m;
+         for (std::size_t k = b; k < e; ++k) {
+           const double x0 = d.x[k] - xd_build_[k], y0 = d.y[k] - yd_build_[k];
+           const double x1 = x0 + d.vx[k] * slow_dt_s, y1 = y0 + d.vy[k] * slow_dt_s;
+           m.drift2 = std::max({m.drift2, x0 * x0 + y0 * y0, x1 * x1 + y1 * y1});
+           m.speed2 = std::max(m.speed2, d.vx[k] * d.vx[k] + d.vy[k] * d.vy[k]);
+         }
+         return m;
+       })) {
+    drift2 = std::max(drift2, c.drift2);
+    speed2 = std::max(speed2, c.speed2);
+  }
+  disk_drift_speed_ = std::sqrt(speed2);
+  return std::sqrt(drift2);
 }
 
 void CouplingModule::rebuild(double s) {

@@ -97,9 +97,16 @@ class DemModule final : public Module {
   void post_ledger() const;
   /// Velocity (component 0, 1) or angular velocity (2) at the end of the last step; the store
   /// holds half-step velocities once the run has started.
-  double sync_velocity(std::size_t d, int component) const;
+  double sync_velocity(std::size_t d, int component) const {
+    return half_kicked_velocity(d, component, -1.0);
+  }
   /// The same inside finish_step, before the kick: v(t + dt) = v(t + dt/2) + a(t + dt) dt / 2.
-  double end_velocity(std::size_t d, int component) const;
+  double end_velocity(std::size_t d, int component) const {
+    return half_kicked_velocity(d, component, 1.0);
+  }
+  /// The stored velocity (component 0, 1, or 2 for omega) moved by sign half a kick of the
+  /// step's force; the stored one itself before the run starts or for a prescribed disk.
+  double half_kicked_velocity(std::size_t d, int component, double sign) const;
   bool started_ = false;
 
   Scene& scene_;

@@ -117,7 +117,7 @@ void GasDynamics::initialise() {
   compute_critical_dt();
 }
 
-void GasDynamics::predict(double dt_s, bool zero_external) {
+void GasDynamics::predict(double dt_s) {
   dt_ = dt_s;
   pairs_valid_ = false;
   const double half = 0.5 * dt_s;
@@ -136,10 +136,8 @@ void GasDynamics::predict(double dt_s, bool zero_external) {
       const double g = 0.5 * s_.div_v[i] * dt_s;
       // (Below h_max, which h only approaches: soft_cap.)
       s_.h[i] = std::min(0.5 * (s_.h[i] + h_max_), s_.h[i] * (1.0 + g * (1.0 + 0.5 * g)));
-      if (zero_external) {
-        s_.fx_ext[i] = 0.0;
-        s_.fy_ext[i] = 0.0;
-      }
+      s_.fx_ext[i] = 0.0;
+      s_.fy_ext[i] = 0.0;
       s_.jx_ext[i] = 0.0;
       s_.jy_ext[i] = 0.0;
     }

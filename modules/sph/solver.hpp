@@ -168,9 +168,9 @@ class GasDynamics {
   void initialise();
 
   // The stages of one step (the module attaches them to the engine's stages).
-  /// Half kick, drift, predicted v*, u*; zeroes fx_ext/fy_ext unless told to hold them (a
-  /// substep between coupling updates).
-  void predict(double dt_s, bool zero_external = true);
+  /// Half kick, drift, predicted v*, u*; zeroes the external forces and impulses (a coupling
+  /// writes them anew each step).
+  void predict(double dt_s);
   void update_neighbours();    ///< rebuilds lists when the skin is used up; refreshes images
   void compute_forces() {      ///< h, density, switch, EOS, pair forces (hydro part)
     compute_density();

@@ -469,7 +469,7 @@ void SphModule::predict_substep(const StepContext& c) {
   // anew, after the drift. Their work in this first half kick first (external_work).
   last_dt_ = c.dt_s;
   external_work_j_ += external_kick_work(0.5 * c.dt_s, false);
-  solver_->predict(c.dt_s, true);
+  solver_->predict(c.dt_s);
   if (c.substep == 0) substeps_last_ = 0;
   ++substeps_last_;
   ++substeps_total_;
